@@ -1,0 +1,25 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>camera</name>
+  <version>0.1.0</version>
+  <description>Vision side of the iiwa teleoperation platform: simulated Acusense camera, ArUco markers, RGB_reader.py, computation.py, PointCloud_reader.py, fixed-point calibration.</description>
+  <maintainer email="maintainers@example.org">iiwa teleoperation maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <buildtool_depend condition="$ROS_PYTHON_VERSION == 3">python3-setuptools</buildtool_depend>
+  <depend>rospy</depend>
+  <depend>teleop_msgs</depend>
+  <depend>kuka</depend>
+  <depend>geometry_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>tf2_ros</depend>
+  <depend>python3-numpy</depend>
+  <depend>python3-yaml</depend>
+  <depend>python3-opencv</depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
+</package>

@@ -1,0 +1,1 @@
+"""camera library: ROS-free (numpy in, numpy out); the rospy nodes live in ../../nodes."""

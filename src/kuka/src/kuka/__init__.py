@@ -1,0 +1,1 @@
+"""kuka library: ROS-free (numpy in, numpy out); the rospy nodes live in ../../nodes."""

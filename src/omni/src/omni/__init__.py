@@ -1,0 +1,1 @@
+"""omni library: ROS-free (numpy in, numpy out); the rospy nodes live in ../../nodes."""
