@@ -22,9 +22,16 @@ def test_package_xml_is_format_3_and_named_after_its_folder(name):
 
 @pytest.mark.parametrize("name", LIBRARIES)
 def test_library_modules_import_without_rospy(name):
-    """Core modules are numpy in, numpy out: importing every one must not pull in rospy."""
+    """Core modules are numpy in, numpy out: importing every one must not pull in rospy.
+
+    conversions.py is the one module per package that turns messages into numpy and back.
+    """
     src = ROOT / "src" / name / "src"
-    modules = [name] + [f"{name}.{m.name}" for m in pkgutil.iter_modules([str(src / name)])]
+    modules = [name] + [
+        f"{name}.{m.name}"
+        for m in pkgutil.iter_modules([str(src / name)])
+        if m.name != "conversions"
+    ]
     code = (
         "import importlib, sys\n"
         f"for m in {modules!r}:\n"
