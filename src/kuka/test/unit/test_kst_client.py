@@ -1,0 +1,288 @@
+"""KstClient against SimIiwaServer over real loopback sockets (port 0): the two agree."""
+
+import socket
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from kuka.dh import dh_fkine
+from kuka.kst_client import KstClient, KstConnectionError, KstError, KstProtocolError
+from kuka.robot_model import load_robot_model
+from kuka.rotations import rotation_to_abc
+from kuka.sim_iiwa import SimIiwaServer
+
+MODEL = load_robot_model("LBR7R800", "media_flange")
+
+
+@pytest.fixture
+def server():
+    with SimIiwaServer(MODEL, port=0) as s:
+        yield s
+
+
+@pytest.fixture
+def client(server):
+    with KstClient("127.0.0.1", server.port, timeout=2.0, connect_timeout=2.0) as c:
+        yield c
+
+
+def wait_until(condition, timeout=5.0):
+    deadline = time.monotonic() + timeout
+    while not condition():
+        assert time.monotonic() < deadline, "condition not reached"
+        time.sleep(0.002)
+
+
+def test_error_hierarchy():
+    assert issubclass(KstProtocolError, KstError) and issubclass(KstConnectionError, KstError)
+
+
+def test_get_joints_positions_matches_the_server(client, server):
+    np.testing.assert_allclose(client.getJointsPositions(), server.joints, atol=5e-5)
+
+
+def test_get_eef_pos_is_the_dh_flange_pose_in_mm_and_abc(client, server):
+    T = dh_fkine(MODEL, server.joints)
+    pose = client.getEEFPos()
+    np.testing.assert_allclose(pose[:3], T[:3, 3] * 1000.0, atol=5e-5)
+    np.testing.assert_allclose(pose[3:], rotation_to_abc(T[:3, :3]), atol=5e-5)
+
+
+def test_ptp_reaches_the_target_synchronously_at_rel_vel(client, server):
+    q0 = server.joints
+    target = q0 + np.array([0.2, -0.1, 0.15, 0.1, -0.2, 0.05, 0.3])
+    rel_vel = 0.8
+    expected = np.max(np.abs(target - q0) / (rel_vel * MODEL.velocity_limits))
+    progress = []
+    started = time.monotonic()
+    mover = threading.Thread(target=client.movePTPJointSpace, args=(target, rel_vel))
+    mover.start()
+    while mover.is_alive():
+        q = server.joints
+        progress.append((q - q0) / (target - q0))
+        time.sleep(0.005)
+    mover.join()
+    elapsed = time.monotonic() - started
+    np.testing.assert_allclose(server.joints, target, atol=5e-5)
+    np.testing.assert_allclose(client.getJointsPositions(), target, atol=5e-5)
+    assert server.mode == "idle"
+    # All joints at the same fraction of their path at every sample (synchronous PTP).
+    for fractions in progress:
+        np.testing.assert_allclose(fractions, fractions[0], atol=1e-3)
+    # Never faster than relVel * the slowest joint allows (a physical bound, not a speed test).
+    assert elapsed >= 0.95 * expected
+    assert elapsed < expected + 10.0
+
+
+def test_ptp_at_the_limit_never_goes_beyond(client, server):
+    target = server.joints
+    target[1] = round(MODEL.position_limits[1], 4) - 1e-4
+    client.movePTPJointSpace(target, 1.0)
+    assert MODEL.within_limits(server.joints)
+    np.testing.assert_allclose(server.joints[1], target[1], atol=5e-5)
+
+
+def test_servo_steps_are_clamped_to_the_step_limit(client, server):
+    q0 = server.joints
+    client.realTime_startDirectServoJoints()
+    assert server.mode == "servo"
+    far = q0 + np.array([0.5, -0.5, 0.0, 0.02, 0.0, 0.0, 0.0])
+    client.sendJointsPositions(far)
+    expected = q0 + np.array([0.07, -0.07, 0.0, 0.02, 0.0, 0.0, 0.0])
+    np.testing.assert_allclose(server.servo_target, expected, atol=5e-5)
+    wait_until(lambda: np.allclose(server.joints, expected, atol=5e-5))
+    client.realTime_stopDirectServoJoints()
+    assert server.mode == "idle"
+    np.testing.assert_allclose(client.getJointsPositions(), expected, atol=5e-5)
+
+
+def test_servo_motion_honours_the_velocity_limit(client, server):
+    client.realTime_startDirectServoJoints()
+    q0 = server.joints
+    target = q0.copy()
+    target[6] += 0.07  # joint 7: 180 deg/s, so the step takes at least 0.07 / 3.14 s
+    started = time.monotonic()
+    client.sendJointsPositions(target)
+    wait_until(lambda: np.isclose(server.joints[6], target[6], atol=5e-5))
+    assert time.monotonic() - started >= 0.95 * 0.07 / MODEL.velocity_limits[6]
+    client.realTime_stopDirectServoJoints()
+
+
+def test_servo_loop_tracks_a_moving_target(client, server):
+    q0 = server.joints
+    client.realTime_startDirectServoJoints()
+    target = q0.copy()
+    for k in range(1, 101):  # a ramp faster than joint 1 can follow
+        target[0] = q0[0] + 0.002 * k
+        client.sendJointsPositions(target)
+        assert abs(server.servo_target[0] - server.joints[0]) <= 0.07 + 1e-9
+    for _ in range(5000):  # the loop keeps sending the latest target, as kuka_test.py does
+        if np.isclose(server.joints[0], target[0], atol=5e-5):
+            break
+        client.sendJointsPositions(target)
+    client.realTime_stopDirectServoJoints()  # waits for the last destination
+    np.testing.assert_allclose(server.joints, target, atol=5e-5)
+
+
+def test_nak_for_a_target_beyond_the_limits_names_the_command(client, server):
+    target = server.joints
+    target[3] = MODEL.position_limits[3] + 0.01
+    with pytest.raises(KstProtocolError, match=r"jp_.*'nak'"):
+        client.movePTPJointSpace(target, 0.5)
+    assert MODEL.within_limits(server.joints)
+    assert client.connected  # a nak keeps the stream in step
+    client.realTime_startDirectServoJoints()
+    with pytest.raises(KstProtocolError, match="nak"):
+        client.sendJointsPositions(target)
+    client.realTime_stopDirectServoJoints()
+
+
+def test_servo_step_outside_the_servo_mode_is_refused(client):
+    with pytest.raises(KstProtocolError, match="stopDirectServoJoints"):
+        client.realTime_stopDirectServoJoints()
+
+
+def test_client_validates_before_sending(client, server):
+    before = server.commands_received
+    q = server.joints
+    bad = [np.r_[q[:6], np.nan], q[:6], np.r_[q, 0.0], [0, 0, 0, np.inf, 0, 0, 0], "abc"]
+    for jpos in bad:
+        with pytest.raises(ValueError, match="jpos"):
+            client.sendJointsPositions(jpos)
+        with pytest.raises(ValueError, match="jpos"):
+            client.movePTPJointSpace(jpos, 0.5)
+    for rel_vel in (0.0, -0.1, 1.5, float("nan"), "fast"):
+        with pytest.raises(ValueError, match="relVel"):
+            client.movePTPJointSpace(q, rel_vel)
+    assert server.commands_received == before
+
+
+def test_client_position_limits_refuse_a_target_beyond(server):
+    target = server.joints
+    target[0] = MODEL.position_limits[0] + 1e-3
+    with KstClient("127.0.0.1", server.port, position_limits=MODEL.position_limits) as c:
+        before = server.commands_received
+        with pytest.raises(ValueError, match=r"jpos\[0\].*limit"):
+            c.movePTPJointSpace(target, 0.5)
+        assert server.commands_received == before
+
+
+def test_constructor_validates_its_arguments():
+    with pytest.raises(ValueError, match="timeout"):
+        KstClient("127.0.0.1", 30001, timeout=0.0)
+    with pytest.raises(ValueError, match="port"):
+        KstClient("127.0.0.1", 70000)
+
+
+def test_nak_fault_raises_protocol_error(server):
+    server.fault = {"nak_after": 2}
+    with KstClient("127.0.0.1", server.port) as c:
+        c.getJointsPositions()
+        with pytest.raises(KstProtocolError, match=r"getJointsPositions.*'nak'"):
+            c.getJointsPositions()
+
+
+def test_dropped_connection_raises_connection_error(server):
+    server.fault = {"drop_after": 2}
+    c = KstClient("127.0.0.1", server.port)
+    c.connect()
+    c.realTime_startDirectServoJoints()
+    with pytest.raises(KstConnectionError, match="closed the connection"):
+        c.sendJointsPositions(server.joints)
+    assert not c.connected
+    with pytest.raises(KstConnectionError, match="not connected"):
+        c.getJointsPositions()
+    c.close()  # idempotent after a loss
+
+
+def test_read_timeout_raises_connection_error(server):
+    server.fault = {"mute_after": 1}
+    c = KstClient("127.0.0.1", server.port, timeout=0.2)
+    c.connect()
+    with pytest.raises(KstConnectionError, match=r"getJointsPositions: no reply within 0.2"):
+        c.getJointsPositions()
+    assert not c.connected
+
+
+def test_ptp_end_has_its_own_timeout(server):
+    target = server.joints
+    target[0] += 1.0  # about 10 s at relVel 0.06
+    c = KstClient("127.0.0.1", server.port, timeout=2.0, ptp_timeout=0.2)
+    c.connect()
+    with pytest.raises(KstConnectionError, match="motion end"):
+        c.movePTPJointSpace(target, 0.06)
+
+
+def test_connect_gives_up_after_connect_timeout():
+    with socket.socket() as s:  # a port that nobody listens on
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    with pytest.raises(KstConnectionError, match=f"127.0.0.1:{port}"):
+        KstClient("127.0.0.1", port, connect_timeout=0.3).connect()
+
+
+def test_connect_retries_until_the_server_listens():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    server = SimIiwaServer(MODEL, port=port)
+    timer = threading.Timer(0.3, server.start)
+    timer.start()
+    try:
+        with KstClient("127.0.0.1", port, connect_timeout=5.0) as c:
+            assert c.getJointsPositions().shape == (7,)
+    finally:
+        timer.join()
+        server.stop()
+
+
+def port_of(listener):
+    return listener.getsockname()[1]
+
+
+def fake_server(*chunks):
+    """A one-shot server that answers the first line with the chunks, sent 20 ms apart."""
+    listener = socket.create_server(("127.0.0.1", 0))
+
+    def serve():
+        conn, _ = listener.accept()
+        with conn:
+            conn.recv(1024)
+            for chunk in chunks:
+                conn.sendall(chunk)
+                time.sleep(0.02)
+            conn.recv(1024)
+
+    threading.Thread(target=serve, daemon=True).start()
+    return listener
+
+
+@pytest.mark.parametrize(
+    "reply",
+    [b"1_2_3_\n", b"interrupted\n", b"nak\n", b"1_2_3_4_5_6_x_\n", b"1_2_3_4_5_6_nan_\n", b"\n"],
+)
+def test_malformed_reply_raises_protocol_error(reply):
+    with fake_server(reply) as listener:
+        c = KstClient("127.0.0.1", listener.getsockname()[1])
+        c.connect()
+        with pytest.raises(KstProtocolError, match="getJointsPositions: expected 7 numbers"):
+            c.getJointsPositions()
+        c.close()
+
+
+def test_unexpected_reply_to_a_command_raises_protocol_error():
+    expected = "startDirectServoJoints: expected 'done'"
+    with (
+        fake_server(b"0.1_0.2_\n") as listener,
+        KstClient("127.0.0.1", port_of(listener)) as c,
+        pytest.raises(KstProtocolError, match=expected),
+    ):
+        c.realTime_startDirectServoJoints()
+
+
+def test_reply_split_across_segments_is_reassembled():
+    chunks = (b"0.1_0.2_0.3", b"_0.4_0.5_0.6_0.7_", b"\n")
+    with fake_server(*chunks) as listener, KstClient("127.0.0.1", port_of(listener)) as c:
+        np.testing.assert_allclose(c.getJointsPositions(), np.arange(1, 8) / 10)
