@@ -1,0 +1,96 @@
+#!/usr/bin/env python3
+"""sim_iiwa: a simulated LBR iiwa speaking the KST protocol on TCP (kuka.sim_iiwa).
+
+Parameters (private): ~robot (LBR7R800 | LBR14R820), ~flange (media_flange, ...), ~host
+(127.0.0.1), ~port (30001; 0 = any free port), ~initial_joints (7 values [deg], default
+0, 30, 0, -60, 0, 60, 0: bent, every joint far from its limit), ~rate (1000 Hz motion
+integration), ~servo_step_limit (0.07 rad, as the real server). Sets ~bound_port to the port
+actually bound. A bad parameter or a port in use is logged and the node exits with status 1.
+"""
+
+import sys
+
+import numpy as np
+import rospy
+
+from kuka.robot_model import RobotModelError, load_robot_model
+from kuka.sim_iiwa import DEFAULT_INITIAL_JOINTS_DEG, SimIiwaError, SimIiwaServer
+
+
+class SimIiwaParamError(ValueError):
+    """A ~parameter of the node has a bad type or value."""
+
+
+def load_params(get_param):
+    """All parameters, validated; get_param(name, default) reads one private parameter."""
+    params = {
+        "robot": get_param("~robot", "LBR7R800"),
+        "flange": get_param("~flange", "media_flange"),
+        "host": get_param("~host", "127.0.0.1"),
+        "port": get_param("~port", 30001),
+        "initial_joints": get_param("~initial_joints", list(DEFAULT_INITIAL_JOINTS_DEG)),
+        "rate": get_param("~rate", 1000.0),
+        "servo_step_limit": get_param("~servo_step_limit", 0.07),
+    }
+    for key in ("robot", "flange", "host"):
+        if not isinstance(params[key], str) or not params[key]:
+            raise SimIiwaParamError(f"~{key} = {params[key]!r}: must be a non-empty string")
+    port = params["port"]
+    if isinstance(port, bool) or not isinstance(port, int) or not 0 <= port <= 65535:
+        raise SimIiwaParamError(f"~port = {port!r}: must be an integer in 0..65535 (0 = any)")
+    q = params["initial_joints"]
+    if (
+        not isinstance(q, list | tuple)
+        or len(q) != 7
+        or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in q)
+    ):
+        raise SimIiwaParamError(f"~initial_joints = {q!r}: must be a list of 7 numbers [deg]")
+    for key in ("rate", "servo_step_limit"):
+        value = params[key]
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise SimIiwaParamError(f"~{key} = {value!r}: must be a number")
+        params[key] = float(value)
+    return params
+
+
+def make_server(params):
+    """The SimIiwaServer of validated params (raises RobotModelError, SimIiwaError)."""
+    model = load_robot_model(params["robot"], params["flange"])
+    return SimIiwaServer(
+        model,
+        host=params["host"],
+        port=params["port"],
+        initial_joints=np.radians(params["initial_joints"]),
+        rate=params["rate"],
+        servo_step_limit=params["servo_step_limit"],
+    )
+
+
+class SimIiwaNode:
+    """Runs the simulated server until ROS shuts down."""
+
+    def __init__(self):
+        self.params = load_params(rospy.get_param)
+        self.server = make_server(self.params)
+
+    def run(self):
+        self.server.start()
+        rospy.set_param("~bound_port", self.server.port)
+        host, port = self.params["host"], self.server.port
+        rospy.loginfo("sim_iiwa: parameters %s; listening on %s:%d", self.params, host, port)
+        rospy.on_shutdown(self.server.stop)
+        rospy.spin()
+        self.server.stop()
+
+
+def main():
+    rospy.init_node("sim_iiwa")
+    try:
+        SimIiwaNode().run()
+    except (SimIiwaParamError, RobotModelError, SimIiwaError) as e:
+        rospy.logfatal("sim_iiwa: %s", e)
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,74 @@
+"""The sim_iiwa node's parameters: defaults, validation, and errors that name the parameter."""
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from kuka.robot_model import RobotModelError
+from kuka.sim_iiwa import SimIiwaError
+
+NODE = Path(__file__).resolve().parents[2] / "nodes" / "sim_iiwa.py"
+spec = importlib.util.spec_from_file_location("sim_iiwa_node", NODE)
+node = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(node)
+
+
+def getter(values):
+    return lambda name, default: values.get(name.lstrip("~"), default)
+
+
+def test_defaults():
+    params = node.load_params(getter({}))
+    assert params == {
+        "robot": "LBR7R800",
+        "flange": "media_flange",
+        "host": "127.0.0.1",
+        "port": 30001,
+        "initial_joints": [0.0, 30.0, 0.0, -60.0, 0.0, 60.0, 0.0],
+        "rate": 1000.0,
+        "servo_step_limit": 0.07,
+    }
+
+
+def test_server_is_built_from_the_parameters():
+    params = node.load_params(getter({"port": 0, "initial_joints": [10, 20, 0, -30, 0, 40, 5]}))
+    server = node.make_server(params)
+    np.testing.assert_allclose(server.joints, np.radians([10, 20, 0, -30, 0, 40, 5]))
+    server.start()
+    try:
+        assert server.port > 0
+    finally:
+        server.stop()
+
+
+@pytest.mark.parametrize(
+    "values, match",
+    [
+        ({"port": "30001"}, "~port"),
+        ({"port": 70000}, "~port"),
+        ({"port": True}, "~port"),
+        ({"host": ""}, "~host"),
+        ({"robot": 7}, "~robot"),
+        ({"initial_joints": [0, 30, 0]}, "~initial_joints"),
+        ({"initial_joints": [0, 30, 0, -60, 0, 60, "x"]}, "~initial_joints"),
+        ({"rate": "fast"}, "~rate"),
+    ],
+)
+def test_bad_parameter_names_itself(values, match):
+    with pytest.raises(node.SimIiwaParamError, match=match):
+        node.load_params(getter(values))
+
+
+@pytest.mark.parametrize(
+    "values, error, match",
+    [
+        ({"robot": "LBR3"}, RobotModelError, "robot"),
+        ({"initial_joints": [0, 130, 0, 0, 0, 0, 0]}, SimIiwaError, "initial_joints"),
+        ({"rate": 0}, SimIiwaError, "rate"),
+    ],
+)
+def test_bad_value_is_a_clear_error(values, error, match):
+    with pytest.raises(error, match=match):
+        node.make_server(node.load_params(getter({"port": 0, **values})))
