@@ -1,0 +1,83 @@
+"""Fixed-point calibration (thesis Appendix D.1): the marker frame qr_divot in the robot frame.
+
+The tool tip is placed in each divot of the divot block; the robot reports the divot in
+iiwa_link_0 (Kuka_Divot) and the block's drawing gives it in the marker frame (QRcode_Divot).
+A rigid fit p_kuka = R p_marker + t gives T_KUKA^DIVOT. By default R is restricted to a
+rotation about z (the marker plane is level, as the thesis's matrix is); `full_3d` fits any
+rotation (Kabsch). Points (N, 3) in mm, as the thesis gives them; T (4, 4) in mm.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from camera.transforms import make_transform, rot_z
+
+
+class CalibrationError(ValueError):
+    """Divot points that cannot define a rigid transform."""
+
+
+@dataclass
+class FixedPointFit:
+    """Result of fit_fixed_point: T (4, 4) mm, residuals (N,) mm, yaw [rad] (planar fit)."""
+
+    T: np.ndarray
+    residuals: np.ndarray
+    yaw: float | None
+
+    @property
+    def rms(self):
+        return float(np.sqrt(np.mean(self.residuals**2)))
+
+
+def check_points(kuka, marker, min_points=3, collinear_tol=1e-3):
+    """Validate two point sets (N, 3) and return them as float arrays.
+
+    Raises CalibrationError naming the problem: shapes, NaN, counts, too few, collinear.
+    """
+    kuka = np.asarray(kuka, dtype=float)
+    marker = np.asarray(marker, dtype=float)
+    for name, p in (("kuka_divot", kuka), ("marker_divot", marker)):
+        if p.ndim != 2 or p.shape[1] != 3:
+            raise CalibrationError(f"{name}: expected N rows of x,y,z, got shape {p.shape}")
+        if not np.all(np.isfinite(p)):
+            bad = sorted({int(i) for i in np.argwhere(~np.isfinite(p))[:, 0]})
+            raise CalibrationError(f"{name}: rows {bad} are not finite (NaN or inf)")
+    if len(kuka) != len(marker):
+        raise CalibrationError(
+            f"kuka_divot has {len(kuka)} points, marker_divot {len(marker)}: counts must match"
+        )
+    if len(kuka) < min_points:
+        raise CalibrationError(f"{len(kuka)} points given: at least {min_points} are needed")
+    for name, p in (("kuka_divot", kuka), ("marker_divot", marker)):
+        s = np.linalg.svd(p - p.mean(axis=0), compute_uv=False)
+        if s[1] <= collinear_tol * max(s[0], 1e-12):
+            raise CalibrationError(
+                f"{name}: the points are collinear (singular values {np.round(s, 4).tolist()}):"
+                " a rotation about their line is undetermined; use at least 3 non-collinear"
+            )
+    return kuka, marker
+
+
+def fit_fixed_point(kuka, marker, full_3d=False):
+    """Fit T_KUKA^DIVOT (4, 4, mm) with kuka ~= R @ marker + t; returns a FixedPointFit.
+
+    Planar (default): R = rot_z(yaw), yaw from the 2-D Procrustes solution on x, y and
+    t_z = mean(kuka_z - marker_z). full_3d: Kabsch with a det = +1 guard.
+    """
+    kuka, marker = check_points(kuka, marker)
+    ck, cm = kuka.mean(axis=0), marker.mean(axis=0)
+    a, b = marker - cm, kuka - ck
+    if full_3d:
+        U, _, Vt = np.linalg.svd(a.T @ b)
+        d = np.sign(np.linalg.det(Vt.T @ U.T))
+        R = Vt.T @ np.diag([1.0, 1.0, d]) @ U.T
+        yaw = None
+    else:
+        H = a[:, :2].T @ b[:, :2]
+        yaw = float(np.arctan2(H[0, 1] - H[1, 0], H[0, 0] + H[1, 1]))
+        R = rot_z(yaw)
+    T = make_transform(R, ck - R @ cm)
+    residuals = np.linalg.norm(kuka - (marker @ R.T + T[:3, 3]), axis=1)
+    return FixedPointFit(T=T, residuals=residuals, yaw=yaw)

@@ -1,0 +1,108 @@
+"""The calibration chain of Appendix A: T_KUKA^WS = T_KUKA^DIVOT R_axis T_DIVOT^CUT T_CUT^WS.
+
+Frames: qr_divot (T_KUKA^DIVOT, from the fixed-point calibration), qr_divot_corrected (the
+divot marker as the camera sees it: qr_divot turned by R_axis), qr_cut (the work-block marker),
+ws_center (the target hole). All matrices (4, 4) in mm, as the thesis's files give them.
+
+R_axis: the thesis prints [[cos4, sin4], [sin4, cos4]], which is not a rotation (det =
+cos^2 - sin^2). It is read here as a proper rotation about z by `r_axis_deg`; the shipped value
+-4 deg keeps the printed first row (cos4, sin4) and takes the missing minus sign at (1, 0):
+Rz(-4 deg) = [[cos4, sin4], [-sin4, cos4]] (see docs/camera.md).
+
+The thesis's setupROS adds the tool length (249.7 mm) to z because it commanded the flange; here
+every target is a tool-tip pose, so nothing is added.
+"""
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from camera.transforms import make_transform, rot_z
+
+
+class ChainError(ValueError):
+    """A chain configuration that is missing keys or has values out of range."""
+
+
+@dataclass(frozen=True)
+class CadConfig:
+    """CAD values (config/cad.yaml): translations (3,) [mm] and the R_axis angle [rad]."""
+
+    divot_to_cut_mm: np.ndarray
+    cut_to_ws_mm: np.ndarray
+    r_axis: float
+
+    KEYS = ("divot_to_cut_mm", "cut_to_ws_mm", "r_axis_deg")
+
+    @classmethod
+    def from_dict(cls, d, source="cad config"):
+        if not isinstance(d, dict):
+            raise ChainError(f"{source}: expected a mapping with keys {cls.KEYS}")
+        missing = [k for k in cls.KEYS if k not in d]
+        unknown = sorted(set(d) - set(cls.KEYS))
+        if missing or unknown:
+            raise ChainError(f"{source}: missing keys {missing}, unknown keys {unknown}")
+        vectors = {}
+        for key in ("divot_to_cut_mm", "cut_to_ws_mm"):
+            v = np.asarray(d[key], dtype=float)
+            if v.shape != (3,) or not np.all(np.isfinite(v)) or np.abs(v).max() > 1000.0:
+                raise ChainError(
+                    f"{source}: {key} = {d[key]!r}: expected [x, y, z] mm, |v| <= 1000"
+                )
+            vectors[key] = v
+        angle = float(d["r_axis_deg"])
+        if not -45.0 <= angle <= 45.0:
+            raise ChainError(f"{source}: r_axis_deg = {angle}: allowed range [-45, 45] deg")
+        return cls(vectors["divot_to_cut_mm"], vectors["cut_to_ws_mm"], np.radians(angle))
+
+    @classmethod
+    def load(cls, path):
+        path = Path(path)
+        try:
+            data = yaml.safe_load(path.read_text())
+        except (OSError, yaml.YAMLError) as e:
+            raise ChainError(f"{path}: cannot read: {e}") from e
+        return cls.from_dict(data, source=str(path))
+
+
+@dataclass(frozen=True)
+class Chain:
+    """The four links (4, 4) [mm] and their product T_kuka_ws."""
+
+    T_kuka_divot: np.ndarray
+    R_axis: np.ndarray
+    T_divot_cut: np.ndarray
+    T_cut_ws: np.ndarray
+
+    @property
+    def T_kuka_ws(self):
+        return self.T_kuka_divot @ self.R_axis @ self.T_divot_cut @ self.T_cut_ws
+
+
+def compute_chain(T_kuka_divot, cad, T_divot_cut=None):
+    """Chain of Appendix A (mm). T_divot_cut None: CAD mode (cad.divot_to_cut_mm, no rotation);
+    else camera mode with the measured pose (4, 4, mm) of qr_cut in qr_divot_corrected."""
+    if T_divot_cut is None:
+        T_divot_cut = make_transform(t=cad.divot_to_cut_mm)
+    return Chain(
+        T_kuka_divot=np.asarray(T_kuka_divot, dtype=float),
+        R_axis=make_transform(rot_z(cad.r_axis)),
+        T_divot_cut=np.asarray(T_divot_cut, dtype=float),
+        T_cut_ws=make_transform(t=cad.cut_to_ws_mm),
+    )
+
+
+def mm_to_m(T):
+    """Copy of a transform (4, 4) with its translation converted from mm to m."""
+    T = np.array(T, dtype=float)
+    T[:3, 3] /= 1000.0
+    return T
+
+
+def m_to_mm(T):
+    """Copy of a transform (4, 4) with its translation converted from m to mm."""
+    T = np.array(T, dtype=float)
+    T[:3, 3] *= 1000.0
+    return T
