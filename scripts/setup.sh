@@ -27,7 +27,7 @@ APT_PACKAGES=(
   python3-rosmsg python3-rosnode python3-rostopic python3-rosservice python3-rosparam
   python3-rosbag rospack-tools rosbash
   # messages
-  ros-std-msgs ros-std-srvs ros-geometry-msgs ros-sensor-msgs ros-visualization-msgs
+  ros-std-msgs ros-std-srvs ros-geometry-msgs ros-sensor-msgs python3-sensor-msgs ros-visualization-msgs
   ros-tf2-msgs
   # transforms, kinematics, robot model
   python3-tf2-ros python3-tf2-geometry-msgs tf2-tools python3-pykdl liborocos-kdl-dev

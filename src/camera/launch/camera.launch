@@ -1,0 +1,42 @@
+<launch>
+  <!-- Vision side (thesis 6.3): camera driver, RGB_reader.py, computation.py, PointCloud_reader.py. -->
+  <arg name="driver" default="sim" doc="sim: simulated Acusense rendering config/sim_world.yaml from tf; real: start no driver here, run the camera's own ROS driver and set rgb_image/rgb_info"/>
+  <arg name="camera_calibration" default="true" doc="true: camera mode (T_DIVOT^CUT measured by RGB_reader); false: CAD mode (65 mm along x)"/>
+  <arg name="markers_config" default="$(find camera)/config/markers.yaml" doc="marker dictionary, ids, side lengths [mm]"/>
+  <arg name="sim_world" default="$(find camera)/config/sim_world.yaml" doc="ground truth of the simulated scene [mm, deg]"/>
+  <arg name="kuka_t_qr" default="$(find camera)/config/kukaTqr.csv" doc="T_KUKA^DIVOT, 4x4 mm (calibrate_fixed_point.py)"/>
+  <arg name="cad_config" default="$(find camera)/config/cad.yaml" doc="CAD T_DIVOT^CUT, T_CUT^WS [mm], R_axis [deg]"/>
+  <arg name="output_csv" default="$(find kuka)/config/KukaTWS.csv" doc="where computation.py writes T_KUKA^WS (4x4 mm)"/>
+  <arg name="rgb_image" default="/camera/rgb/image_raw" doc="RGB image topic RGB_reader reads (rgb8, bgr8 or mono8)"/>
+  <arg name="rgb_info" default="/camera/rgb/camera_info" doc="its CameraInfo (plumb_bob)"/>
+  <arg name="noise_std" default="2.0" doc="sim pixel noise [grey levels], 0..50"/>
+  <arg name="blur_sigma" default="0.5" doc="sim Gaussian blur [px], 0..10"/>
+  <arg name="continuous" default="false" doc="RGB_reader: publish /camera/relative_pose every ~frames frames (else on /camera/calibrate)"/>
+  <arg name="cloud_folder" default="" doc="PointCloud_reader .ply folder; empty: $ROS_HOME/clouds"/>
+
+  <node if="$(eval driver == 'sim')" pkg="camera" type="camera_node.py" name="camera_node" output="screen" required="true">
+    <param name="driver" value="$(arg driver)"/>
+    <param name="markers_config" value="$(arg markers_config)"/>
+    <param name="sim_world" value="$(arg sim_world)"/>
+    <param name="noise_std" value="$(arg noise_std)"/>
+    <param name="blur_sigma" value="$(arg blur_sigma)"/>
+  </node>
+
+  <node pkg="camera" type="RGB_reader.py" name="RGB_reader" output="screen" required="true">
+    <remap from="image" to="$(arg rgb_image)"/>
+    <remap from="camera_info" to="$(arg rgb_info)"/>
+    <param name="markers_config" value="$(arg markers_config)"/>
+    <param name="continuous" value="$(arg continuous)"/>
+  </node>
+
+  <node pkg="camera" type="computation.py" name="computation" output="screen" required="true">
+    <param name="camera_calibration" value="$(arg camera_calibration)"/>
+    <param name="kuka_t_qr" value="$(arg kuka_t_qr)"/>
+    <param name="cad_config" value="$(arg cad_config)"/>
+    <param name="output_csv" value="$(arg output_csv)"/>
+  </node>
+
+  <node pkg="camera" type="PointCloud_reader.py" name="PointCloud_reader" output="screen">
+    <param name="folder" value="$(arg cloud_folder)"/>
+  </node>
+</launch>

@@ -1,0 +1,240 @@
+#!/usr/bin/env python3
+"""RGB_reader.py (thesis 6.3.5, Appendix D.2): ArUco poses and the divot -> work relative pose.
+
+Subscribes image (/camera/rgb/image_raw) and camera_info (/camera/rgb/camera_info); remap them
+for any ROS camera driver. Publishes /camera/markers (teleop_msgs/MarkerPoseArray), tf
+<camera frame> -> marker_<id>, /camera/rgb/debug_image, and /camera/relative_pose (qr_cut in
+qr_divot, mean of ~frames frames, latched) on /camera/calibrate or continuously (~continuous).
+"""
+
+import sys
+import threading
+
+import cv2
+import numpy as np
+import rospy
+import tf2_ros
+from geometry_msgs.msg import PoseStamped
+from sensor_msgs.msg import CameraInfo, Image
+
+from camera import conversions
+from camera.aruco import MarkerDetector, identify_dictionary, reprojected_corners
+from camera.markers import MarkerConfig, MarkerConfigError
+from camera.relative_pose import RelativePoseAverager, RelativePoseError
+from teleop_msgs.msg import MarkerPose, MarkerPoseArray
+from teleop_msgs.srv import Calibrate, CalibrateResponse
+
+
+class ReaderError(RuntimeError):
+    """A parameter out of range."""
+
+
+def read_params():
+    p = {
+        "markers_config": rospy.get_param("~markers_config"),
+        "frames": int(rospy.get_param("~frames", 10)),
+        "continuous": bool(rospy.get_param("~continuous", False)),
+        "calibrate_timeout": float(rospy.get_param("~calibrate_timeout", 60.0)),
+        "publish_debug": bool(rospy.get_param("~publish_debug", True)),
+        "max_relative_z": float(rospy.get_param("~max_relative_z", 0.005)),
+        "divot_frame": rospy.get_param("~divot_frame", "qr_divot"),
+    }
+    if not 1 <= p["frames"] <= 1000:
+        raise ReaderError(f"~frames = {p['frames']}: allowed range [1, 1000]")
+    if not 1.0 <= p["calibrate_timeout"] <= 3600.0:
+        raise ReaderError(f"~calibrate_timeout = {p['calibrate_timeout']}: allowed [1, 3600] s")
+    return p
+
+
+class RGBReader:
+    def __init__(self, p):
+        self.p = p
+        self.markers = MarkerConfig.load(p["markers_config"])
+        self.detector = None  # built from the first camera_info
+        self.lock = threading.Lock()
+        self.averager = None
+        self.done = threading.Event()
+        self.expected = sorted(self.markers.sides)
+        self.tf = tf2_ros.TransformBroadcaster()
+        self.markers_pub = rospy.Publisher("/camera/markers", MarkerPoseArray, queue_size=5)
+        self.debug_pub = rospy.Publisher("/camera/rgb/debug_image", Image, queue_size=2)
+        self.rel_pub = rospy.Publisher(
+            "/camera/relative_pose", PoseStamped, queue_size=1, latch=True
+        )
+        rospy.Subscriber("camera_info", CameraInfo, self.on_info, queue_size=1)
+        rospy.Subscriber("image", Image, self.on_image, queue_size=1, buff_size=2**25)
+        rospy.Service("/camera/calibrate", Calibrate, self.on_calibrate)
+        if p["continuous"]:
+            self.averager = RelativePoseAverager(
+                self.markers.divot_id, self.markers.work_id, p["frames"]
+            )
+
+    def on_info(self, msg):
+        if self.detector is None:
+            K, D = conversions.camera_info_to_numpy(msg)
+            self.detector = MarkerDetector(self.markers, K, D if len(D) else None)
+            rospy.loginfo(f"RGB_reader: intrinsics from {msg.header.frame_id}: K = {K.tolist()}")
+
+    def on_image(self, msg):
+        if self.detector is None:
+            rospy.logwarn_throttle(5.0, "RGB_reader: waiting for camera_info")
+            return
+        img = conversions.image_to_numpy(msg)
+        result = self.detector.detect(img)
+        self.check_ids(result, img)
+        out = MarkerPoseArray()
+        out.header = msg.header
+        for det in result.markers.values():
+            mp = MarkerPose(
+                id=det.id, side_length=det.side, reprojection_error=det.reprojection_error
+            )
+            mp.pose = conversions.transform_to_pose(det.T_cam_marker)
+            out.markers.append(mp)
+            self.tf.sendTransform(
+                conversions.transform_stamped(
+                    det.T_cam_marker, msg.header.frame_id, f"marker_{det.id}", msg.header.stamp
+                )
+            )
+        self.markers_pub.publish(out)
+        if self.p["publish_debug"] and self.debug_pub.get_num_connections():
+            self.debug_pub.publish(
+                conversions.numpy_to_image(
+                    self.debug_image(img, result), "rgb8", msg.header.frame_id, msg.header.stamp
+                )
+            )
+        with self.lock:
+            if self.averager is not None and not self.averager.done:
+                self.averager.add({i: d.T_cam_marker for i, d in result.markers.items()})
+                if self.averager.done:
+                    self.finish(msg.header.stamp)
+
+    def check_ids(self, result, img):
+        """Say clearly why a configured marker is not seen (wrong id, size or dictionary)."""
+        missing = [i for i in self.expected if i not in result.markers]
+        if missing:
+            seen = sorted(list(result.markers) + result.unexpected_ids)
+            hint = ""
+            if not seen:
+                other = identify_dictionary(img)
+                if other:
+                    hint = (
+                        f"; markers of other dictionaries in view: {other} "
+                        f"(markers.yaml: {self.markers.dictionary})"
+                    )
+            rospy.logwarn_throttle(
+                5.0,
+                f"RGB_reader: expected marker ids {self.expected} ({self.markers.dictionary}), "
+                f"saw {seen}{hint}",
+            )
+        elif len(result.markers) >= 2:
+            rel = (
+                np.linalg.inv(result.markers[self.markers.divot_id].T_cam_marker)
+                @ result.markers[self.markers.work_id].T_cam_marker
+            )
+            if abs(rel[2, 3]) > self.p["max_relative_z"]:
+                rospy.logwarn_throttle(
+                    5.0,
+                    f"RGB_reader: the markers are {rel[2, 3] * 1000:.1f} mm apart in height "
+                    f"(> ~max_relative_z {self.p['max_relative_z'] * 1000:.1f} mm): "
+                    "check side_mm in markers.yaml "
+                    "against the print",
+                )
+
+    def debug_image(self, img, result):
+        out = img.copy()
+        K, D = self.detector.K, self.detector.dist
+        for det in result.markers.values():
+            cv2.polylines(
+                out, [det.corners.astype(np.int32).reshape(-1, 1, 2)], True, (0, 255, 0), 2
+            )
+            cv2.polylines(
+                out,
+                [reprojected_corners(det, K, D).astype(np.int32).reshape(-1, 1, 2)],
+                True,
+                (255, 0, 255),
+                1,
+            )
+            rvec = cv2.Rodrigues(det.T_cam_marker[:3, :3])[0]
+            cv2.drawFrameAxes(out, K, D, rvec, det.T_cam_marker[:3, 3], det.side * 0.75, 3)
+            c = det.corners.mean(axis=0).astype(int)
+            cv2.putText(
+                out,
+                f"id {det.id} {det.reprojection_error:.2f}px",
+                (int(c[0]), int(c[1])),
+                cv2.FONT_HERSHEY_SIMPLEX,
+                1.0,
+                (255, 255, 0),
+                2,
+            )
+        return out
+
+    def finish(self, stamp):
+        try:
+            self.result = self.averager.result()
+            self.rel_pub.publish(
+                conversions.pose_stamped(self.result.T, self.p["divot_frame"], stamp)
+            )
+            r = self.result
+            rospy.loginfo(
+                f"RGB_reader: relative pose t = {np.round(r.T[:3, 3] * 1000, 3).tolist()} mm, "
+                "spread "
+                f"{r.position_spread * 1000:.3f} mm / {np.degrees(r.rotation_spread):.3f} deg, "
+                f"{r.frames_used} frames, {r.frames_skipped} skipped"
+            )
+        except RelativePoseError as e:
+            self.result = e
+        self.done.set()
+        if self.p["continuous"]:
+            self.averager = RelativePoseAverager(
+                self.markers.divot_id, self.markers.work_id, self.p["frames"]
+            )
+
+    def on_calibrate(self, req):
+        frames = int(req.frames) or self.p["frames"]
+        with self.lock:
+            self.done.clear()
+            self.averager = RelativePoseAverager(
+                self.markers.divot_id, self.markers.work_id, frames
+            )
+        finished = self.done.wait(self.p["calibrate_timeout"])
+        with self.lock:
+            averager = self.averager
+            if not finished:
+                if not self.p["continuous"]:
+                    self.averager = None
+                return CalibrateResponse(
+                    success=False,
+                    message=f"timeout after {self.p['calibrate_timeout']} s: "
+                    f"{len(averager.poses)} of {frames} frames "
+                    f"with markers {self.expected}, {averager.skipped} skipped",
+                    frames_used=len(averager.poses),
+                    frames_skipped=averager.skipped,
+                )
+        r = self.result
+        if isinstance(r, Exception):
+            return CalibrateResponse(success=False, message=str(r))
+        return CalibrateResponse(
+            success=True,
+            message=f"{r.frames_used} frames averaged, {r.frames_skipped} skipped",
+            relative_pose=conversions.pose_stamped(r.T, self.p["divot_frame"], rospy.Time.now()),
+            position_spread=r.position_spread,
+            rotation_spread=r.rotation_spread,
+            frames_used=r.frames_used,
+            frames_skipped=r.frames_skipped,
+        )
+
+
+def main():
+    rospy.init_node("RGB_reader")
+    try:
+        p = read_params()
+        rospy.loginfo(f"RGB_reader: {p}")
+        RGBReader(p)
+    except (ReaderError, MarkerConfigError, KeyError) as e:
+        rospy.logfatal(f"RGB_reader: {e}")
+        sys.exit(1)
+    rospy.spin()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,168 @@
+#!/usr/bin/env python3
+"""camera_node.py (thesis 6.3.5): the Acusense camera on ROS topics.
+
+~driver sim (default): renders the sim world (config/sim_world.yaml) from the tf pose of
+camera_rgb_optical_frame / camera_depth_optical_frame in ~world_frame. Publishes
+/camera/rgb/image_raw (rgb8, 1600x1200) + camera_info at ~rgb_rate, /camera/depth/image_raw
+(REP 118: 32FC1 m or 16UC1 mm) + camera_info and /camera/cloud (xyz + rgb, depth frame) at
+~depth_rate. A real camera needs no driver here: run its ROS driver and remap (docs/camera.md).
+"""
+
+import sys
+
+import numpy as np
+import rospy
+import tf2_ros
+from sensor_msgs.msg import CameraInfo, Image, PointCloud2
+
+from camera import conversions
+from camera.markers import MarkerConfig, MarkerConfigError
+from camera.sim_render import (
+    ACUSENSE_DEPTH,
+    ACUSENSE_RGB,
+    RenderError,
+    add_noise,
+    depth_to_points,
+    render_depth,
+    render_rgb,
+)
+from camera.sim_world import SimWorld, SimWorldError
+
+
+class CameraNodeError(RuntimeError):
+    """A parameter out of range or an unknown driver."""
+
+
+def read_params():
+    p = {
+        "driver": rospy.get_param("~driver", "sim"),
+        "markers_config": rospy.get_param("~markers_config"),
+        "sim_world": rospy.get_param("~sim_world"),
+        "world_frame": rospy.get_param("~world_frame", "iiwa_link_0"),
+        "rgb_frame": rospy.get_param("~rgb_frame", "camera_rgb_optical_frame"),
+        "depth_frame": rospy.get_param("~depth_frame", "camera_depth_optical_frame"),
+        "rgb_rate": float(rospy.get_param("~rgb_rate", 15.0)),
+        "depth_rate": float(rospy.get_param("~depth_rate", 10.0)),
+        "noise_std": float(rospy.get_param("~noise_std", 2.0)),
+        "blur_sigma": float(rospy.get_param("~blur_sigma", 0.5)),
+        "depth_encoding": rospy.get_param("~depth_encoding", "32FC1"),
+        "seed": int(rospy.get_param("~seed", 0)),
+    }
+    if p["driver"] != "sim":
+        raise CameraNodeError(
+            f"~driver = {p['driver']!r}: only 'sim' is built in; for a real camera run its ROS "
+            "driver and remap RGB_reader.py's image and camera_info topics (docs/camera.md)"
+        )
+    for key, lo, hi in (("rgb_rate", 0.1, 30.0), ("depth_rate", 0.1, 30.0), ("noise_std", 0, 50)):
+        if not lo <= p[key] <= hi:
+            raise CameraNodeError(f"~{key} = {p[key]}: allowed range [{lo}, {hi}]")
+    if not 0.0 <= p["blur_sigma"] <= 10.0:
+        raise CameraNodeError(f"~blur_sigma = {p['blur_sigma']}: allowed range [0, 10] px")
+    if p["depth_encoding"] not in ("32FC1", "16UC1"):
+        raise CameraNodeError(f"~depth_encoding = {p['depth_encoding']!r}: 32FC1 or 16UC1")
+    return p
+
+
+class SimCamera:
+    """Renders on timers from the tf pose; re-renders the clean image only when it moves."""
+
+    def __init__(self, p):
+        self.p = p
+        self.world = SimWorld.load(p["sim_world"], MarkerConfig.load(p["markers_config"]))
+        self.rng = np.random.default_rng(p["seed"])
+        self.tf_buffer = tf2_ros.Buffer()
+        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        self.rgb_pub = rospy.Publisher("/camera/rgb/image_raw", Image, queue_size=2)
+        self.rgb_info_pub = rospy.Publisher("/camera/rgb/camera_info", CameraInfo, queue_size=2)
+        self.depth_pub = rospy.Publisher("/camera/depth/image_raw", Image, queue_size=2)
+        self.depth_info_pub = rospy.Publisher("/camera/depth/camera_info", CameraInfo, queue_size=2)
+        self.cloud_pub = rospy.Publisher("/camera/cloud", PointCloud2, queue_size=2)
+        self.cache = {}  # frame -> (pose, clean render)
+        rospy.Timer(rospy.Duration(1.0 / p["rgb_rate"]), self.publish_rgb)
+        rospy.Timer(rospy.Duration(1.0 / p["depth_rate"]), self.publish_depth)
+
+    def camera_pose(self, frame):
+        try:
+            msg = self.tf_buffer.lookup_transform(self.p["world_frame"], frame, rospy.Time(0))
+        except tf2_ros.TransformException as e:
+            rospy.logwarn_throttle(
+                5.0, f"camera_node: no tf {self.p['world_frame']} -> {frame}: {e}"
+            )
+            return None
+        return conversions.transform_msg_to_matrix(msg)
+
+    def _clean(self, key, T, render):
+        old = self.cache.get(key)
+        if old is None or np.abs(old[0] - T).max() > 1e-7:
+            self.cache[key] = (T, render(T))
+        return self.cache[key][1]
+
+    def publish_rgb(self, event):
+        try:
+            self._publish_rgb()
+        except rospy.ROSException:
+            if not rospy.is_shutdown():
+                raise
+
+    def publish_depth(self, event):
+        try:
+            self._publish_depth()
+        except rospy.ROSException:
+            if not rospy.is_shutdown():
+                raise
+
+    def _publish_rgb(self):
+        T = self.camera_pose(self.p["rgb_frame"])
+        if T is None:
+            return
+        stamp = rospy.Time.now()
+        clean = self._clean(
+            "rgb",
+            T,
+            lambda T: render_rgb(
+                self.world.scene, T, ACUSENSE_RGB, blur_sigma=self.p["blur_sigma"]
+            ),
+        )
+        img = add_noise(clean, self.p["noise_std"], self.rng)
+        self.rgb_pub.publish(conversions.numpy_to_image(img, "rgb8", self.p["rgb_frame"], stamp))
+        self.rgb_info_pub.publish(conversions.camera_info(ACUSENSE_RGB, self.p["rgb_frame"], stamp))
+
+    def _publish_depth(self):
+        T = self.camera_pose(self.p["depth_frame"])
+        if T is None:
+            return
+        stamp, frame = rospy.Time.now(), self.p["depth_frame"]
+
+        def render(T):
+            depth = render_depth(self.world.scene, T, ACUSENSE_DEPTH)
+            colour = render_rgb(self.world.scene, T, ACUSENSE_DEPTH)
+            points, valid = depth_to_points(depth, ACUSENSE_DEPTH)
+            return depth, conversions.cloud_msg(points, colour[valid], frame, stamp)
+
+        depth, cloud = self._clean("depth", T, render)
+        if self.p["depth_encoding"] == "16UC1":
+            out = np.where(np.isfinite(depth), np.rint(depth * 1000.0), 0).astype(np.uint16)
+        else:
+            out = depth
+        self.depth_pub.publish(
+            conversions.numpy_to_image(out, self.p["depth_encoding"], frame, stamp)
+        )
+        self.depth_info_pub.publish(conversions.camera_info(ACUSENSE_DEPTH, frame, stamp))
+        cloud.header.stamp = stamp
+        self.cloud_pub.publish(cloud)
+
+
+def main():
+    rospy.init_node("camera_node")
+    try:
+        p = read_params()
+        rospy.loginfo(f"camera_node: {p}")
+        SimCamera(p)
+    except (CameraNodeError, MarkerConfigError, SimWorldError, RenderError, KeyError) as e:
+        rospy.logfatal(f"camera_node: {e}")
+        sys.exit(1)
+    rospy.spin()
+
+
+if __name__ == "__main__":
+    main()
