@@ -1,0 +1,176 @@
+"""kuka_params_rt.yaml (thesis Table 3 + time_out, scaling_factor), strictly validated, in SI.
+
+load_config(path) returns a frozen KukaConfig with lengths in metres and angles in radians;
+any unknown or missing key, wrong type, value out of range or violated cross-constraint raises
+one ConfigError naming the key, the value and the allowed range. The file's header documents
+each key; every position limit constrains the tool tip in iiwa_link_0.
+"""
+
+import ipaddress
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from kuka.robot_model import RobotModelError, load_robot_model
+
+CONFIG_FILE = Path(__file__).resolve().parents[2] / "config" / "kuka_params_rt.yaml"
+ROBOTS = ("LBR7R800", "LBR14R820")
+FLANGES = ("none", "media_flange", "media_flange_touch")
+KEYS = (
+    "robot",
+    "flange",
+    "ip",
+    "port",
+    "center_line",
+    "opening_angle",
+    "z_limits",
+    "sphere_limits",
+    "tool_length",
+    "tool_thickness",
+    "velocity_ptp",
+    "home_pos",
+    "use_home_pos",
+    "time_out",
+    "scaling_factor",
+)
+
+
+class ConfigError(ValueError):
+    """A key of kuka_params_rt.yaml is missing, unknown, mistyped or out of range."""
+
+
+@dataclass(frozen=True)
+class KukaConfig:
+    """The validated configuration. Metres, radians, seconds; arrays as noted."""
+
+    robot: str
+    flange: str
+    ip: str
+    port: int
+    center_line: np.ndarray  # (3,) horizontal direction, not normalised, z = 0
+    opening_angle: float  # full sector angle [rad]
+    z_limits: np.ndarray  # (2,) tool-tip z [m]
+    sphere_limits: np.ndarray  # (2,) tool-tip distance from joint 2 [m]
+    tool_length: float  # [m]
+    tool_thickness: float  # [m]
+    velocity_ptp: float  # relative, (0, 1]
+    home_pos: np.ndarray  # (7,) [rad]
+    use_home_pos: bool
+    time_out: float  # [s]
+    scaling_factor: float
+
+
+def _number(data, key, low, high, low_open=True, high_open=False, unit=""):
+    v = data[key]
+    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+        raise ConfigError(f"{key} = {v!r}: must be a finite number{unit}")
+    ok_low = v > low if low_open else v >= low
+    ok_high = v < high if high_open else v <= high
+    if not (ok_low and ok_high):
+        rng = f"{'(' if low_open else '['}{low}, {high}{')' if high_open else ']'}"
+        raise ConfigError(f"{key} = {v!r}: allowed range {rng}{unit}")
+    return float(v)
+
+
+def _vector(data, key, size, unit=""):
+    v = data[key]
+    ok = isinstance(v, list) and len(v) == size
+    ok = ok and all(isinstance(x, int | float) and not isinstance(x, bool) for x in v)
+    if not ok or not all(math.isfinite(x) for x in v):
+        raise ConfigError(f"{key} = {v!r}: must be a list of {size} finite numbers{unit}")
+    return np.array(v, dtype=float)
+
+
+def _interval(data, key, low, high, low_open, unit):
+    lo, hi = _vector(data, key, 2, unit)
+    lo_ok = lo > low if low_open else lo >= low
+    if not (lo_ok and lo < hi <= high):
+        first = "(" if low_open else "["
+        raise ConfigError(
+            f"{key} = {data[key]!r}: need {first}{low} <= lower < upper <= {high}{unit}"
+        )
+    return np.array([lo, hi])
+
+
+def _choice(data, key, allowed):
+    v = data[key]
+    if v not in allowed:
+        raise ConfigError(f"{key} = {v!r}: allowed values {list(allowed)}")
+    return v
+
+
+def parse_config(data):
+    """Validate a mapping of keys (as read from the YAML) into a KukaConfig."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"configuration must be a mapping of keys, got {type(data).__name__}")
+    unknown = sorted(set(data) - set(KEYS), key=str)
+    if unknown:
+        raise ConfigError(f"unknown key(s) {unknown}: allowed keys {list(KEYS)}")
+    missing = [k for k in KEYS if k not in data]
+    if missing:
+        raise ConfigError(f"missing key(s) {missing}")
+    robot = _choice(data, "robot", ROBOTS)
+    flange = _choice(data, "flange", FLANGES)
+    try:
+        ip = str(ipaddress.IPv4Address(data["ip"]))
+    except (ipaddress.AddressValueError, ValueError) as e:
+        raise ConfigError(f"ip = {data['ip']!r}: must be an IPv4 address ({e})") from e
+    port = data["port"]
+    if isinstance(port, bool) or not isinstance(port, int) or not 1 <= port <= 65535:
+        raise ConfigError(f"port = {port!r}: allowed range 1..65535 (integer)")
+    center_line = _vector(data, "center_line", 3)
+    if center_line[2] != 0.0 or math.hypot(center_line[0], center_line[1]) < 1e-9:
+        raise ConfigError(
+            f"center_line = {data['center_line']!r}: must be a non-zero [x, y, 0] (z must be 0)"
+        )
+    use_home_pos = data["use_home_pos"]
+    if not isinstance(use_home_pos, bool):
+        raise ConfigError(f"use_home_pos = {use_home_pos!r}: must be true or false")
+    z_limits = _interval(data, "z_limits", 0.0, 1.2, False, " m")
+    sphere_limits = _interval(data, "sphere_limits", 0.0, 1.3, True, " m")
+    model = load_robot_model(robot, flange)
+    d1 = model.dh_d[0]
+    worst_dz = float(np.max(np.abs(z_limits - d1)))
+    if sphere_limits[1] <= worst_dz + 0.01:
+        raise ConfigError(
+            f"sphere_limits = {data['sphere_limits']!r}: the outer limit must exceed the height "
+            f"of the z limits above or below joint 2 (|z - d1| up to {worst_dz:.3f} m) by "
+            f"0.01 m, or the workspace has an empty layer"
+        )
+    home_pos = np.radians(_vector(data, "home_pos", 7, " deg"))
+    if not model.within_limits(home_pos):
+        limits = np.degrees(model.position_limits).round(1).tolist()
+        raise ConfigError(f"home_pos = {data['home_pos']!r}: allowed range +-{limits} deg")
+    return KukaConfig(
+        robot=robot,
+        flange=flange,
+        ip=ip,
+        port=port,
+        center_line=center_line,
+        opening_angle=math.radians(_number(data, "opening_angle", 0.0, 180.0, unit=" deg")),
+        z_limits=z_limits,
+        sphere_limits=sphere_limits,
+        tool_length=_number(data, "tool_length", 0.0, 0.5, unit=" m"),
+        tool_thickness=_number(data, "tool_thickness", 0.0, 0.05, unit=" m"),
+        velocity_ptp=_number(data, "velocity_ptp", 0.0, 1.0),
+        home_pos=home_pos,
+        use_home_pos=use_home_pos,
+        time_out=_number(data, "time_out", 0.0, 60.0, unit=" s"),
+        scaling_factor=_number(data, "scaling_factor", 0.0, 10.0),
+    )
+
+
+def load_config(path=CONFIG_FILE):
+    """Read and validate kuka_params_rt.yaml; ConfigError names the file and the bad key."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            data = yaml.safe_load(f)
+    except (OSError, yaml.YAMLError) as e:
+        raise ConfigError(f"{path}: cannot read the configuration: {e}") from e
+    try:
+        return parse_config(data)
+    except (ConfigError, RobotModelError) as e:
+        raise ConfigError(f"{path}: {e}") from e

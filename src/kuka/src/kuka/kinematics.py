@@ -1,0 +1,176 @@
+"""KDL kinematics of iiwa_link_0 -> tool_tip: fkine, jacob0 and the IK of Appendix C.
+
+The chain is built from the modified DH table of kuka.robot_model (the same numbers as
+iiwa_models.yaml; the tests check it against kuka.dh and the generated URDF), then the tool:
+tool_tip = tool_length along the flange z, turned 180 deg about it (see tool_in_flange).
+
+IK (Appendix C, "local" inverse kinematics): from the current joints, iterate
+    dq = J+ W e + N dq0,    J+ = (WJ)^T ((WJ)(WJ)^T + lambda^2 I)^-1,    N = I - J+ (WJ)
+W = diag(w_task) selects position (first 3) and orientation (last 3) rows of the task error e
+(position [m] and rotation vector [rad], in iiwa_link_0); N is built with a barely damped
+pseudo-inverse so that it is a projector (the damped one would let dq0 leak into the task);
+dq0 is the null-space secondary
+objective: stay near the joints the solve started from and away from the joint limits. Each
+step is clipped to the joint limits, so a solution is never outside them; a solve that does
+not reach the tolerance within max_iterations returns converged = False and must not be sent.
+Units: metres, radians; q has shape (7,), poses (4, 4).
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import PyKDL as kdl
+
+#: Convergence tolerances: 1 um and 1e-5 rad (the tests require 0.01 mm and 0.01 deg).
+TOL_POSITION = 1e-6
+TOL_ROTATION = 1e-5
+DAMPING = 1e-3  # lambda of the damped pseudo-inverse [m or rad]
+MAX_STEP = 0.2  # largest joint change per iteration [rad]
+NULL_GAIN_REST = 0.3  # pull towards the starting joints
+NULL_GAIN_LIMIT = 1.0  # push away from a limit closer than LIMIT_ZONE
+LIMIT_ZONE = math.radians(10.0)
+
+
+class IkError(ValueError):
+    """Invalid input to the IK (shape, non-finite numbers, w_task not 0/1)."""
+
+
+@dataclass(frozen=True)
+class IkResult:
+    """q (7,) [rad] within the joint limits; converged; iterations; final errors [m], [rad]."""
+
+    q: np.ndarray
+    converged: bool
+    iterations: int
+    position_error: float
+    rotation_error: float
+
+
+def tool_in_flange(tool_length):
+    """tool_tip in iiwa_link_ee (4, 4): tool_length [m] along z, turned 180 deg about z so that
+    at the Appendix B home pose (q7 = 0) the tool x axis lies along the centre line."""
+    T = np.diag([-1.0, -1.0, 1.0, 1.0])
+    T[2, 3] = tool_length
+    return T
+
+
+def rotation_vector(R):
+    """Rotation vector (3,) [rad] of a rotation matrix (3, 3), robust up to pi."""
+    cos_angle = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
+    v = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])  # 2 sin(angle) axis
+    s = math.hypot(*v)
+    if s < 1e-6 and cos_angle < 0.0:
+        # Angle pi: the axis is the column of R + I with the largest norm.
+        B = R + np.eye(3)
+        axis = B[:, int(np.argmax(np.linalg.norm(B, axis=0)))]
+        return math.pi * axis / np.linalg.norm(axis)
+    if s < 1e-300:
+        return np.zeros(3)
+    return math.atan2(0.5 * s, cos_angle) * v / s
+
+
+def _frame_to_numpy(f):
+    M, p = f.M, f.p
+    return np.array(
+        [
+            [M[0, 0], M[0, 1], M[0, 2], p[0]],
+            [M[1, 0], M[1, 1], M[1, 2], p[1]],
+            [M[2, 0], M[2, 1], M[2, 2], p[2]],
+            [0.0, 0.0, 0.0, 1.0],
+        ]
+    )
+
+
+def _numpy_to_frame(T):
+    R = kdl.Rotation(*(float(x) for x in T[:3, :3].reshape(9)))
+    return kdl.Frame(R, kdl.Vector(*(float(x) for x in T[:3, 3])))
+
+
+class Kinematics:
+    """KDL chain of one iiwa (kuka.robot_model.RobotModel) to its tool tip."""
+
+    def __init__(self, model, tool_length):
+        self.model = model
+        self.tool = tool_in_flange(tool_length)
+        self.chain = kdl.Chain()
+        alphas = [*model.dh_alpha[1:], 0.0]  # Craig: alpha_(i-1) precedes joint i
+        for alpha, d in zip(alphas, model.dh_d, strict=True):
+            tip = kdl.Frame(kdl.Vector(0.0, 0.0, float(d))) * kdl.Frame(kdl.Rotation.RotX(alpha))
+            self.chain.addSegment(kdl.Segment(kdl.Joint(kdl.Joint.RotZ), tip))
+        self.chain.addSegment(kdl.Segment(kdl.Joint(kdl.Joint.Fixed), _numpy_to_frame(self.tool)))
+        self._fk = kdl.ChainFkSolverPos_recursive(self.chain)
+        self._jac = kdl.ChainJntToJacSolver(self.chain)
+        self._q = kdl.JntArray(7)
+        self._frame = kdl.Frame()
+        self._J = kdl.Jacobian(7)
+        self.limits = model.position_limits.copy()
+
+    def _set(self, q):
+        for i in range(7):
+            self._q[i] = float(q[i])
+
+    def fkine(self, q):
+        """Tool-tip pose (4, 4) in iiwa_link_0 for joints q (7,) [rad]."""
+        self._set(q)
+        return self._fkine_set()
+
+    def jacob0(self, q):
+        """Geometric Jacobian (6, 7) at the tool tip in iiwa_link_0: rows vx, vy, vz, wx, wy, wz."""
+        self._set(q)
+        return self._jacob0_set()
+
+    def _fkine_set(self):
+        self._fk.JntToCart(self._q, self._frame)
+        return _frame_to_numpy(self._frame)
+
+    def _jacob0_set(self):
+        self._jac.JntToJac(self._q, self._J)
+        J = self._J
+        return np.array([[J[r, c] for c in range(7)] for r in range(6)])
+
+    def ikine(self, T_target, q_start, w_task=(1, 1, 1, 1, 1, 1), max_iterations=200):
+        """Local IK from q_start (7,) [rad] to the tool-tip pose T_target (4, 4) -> IkResult."""
+        T_target = np.asarray(T_target, dtype=float)
+        q = np.asarray(q_start, dtype=float).reshape(7)
+        w = np.asarray(w_task, dtype=float).reshape(6)
+        if T_target.shape != (4, 4) or not math.isfinite(T_target.sum()):
+            raise IkError("T_target must be a finite (4, 4) pose")
+        if not math.isfinite(q.sum()):
+            raise IkError(f"q_start = {q.tolist()}: must be finite")
+        if not np.all((w == 0) | (w == 1)) or not w.any():
+            raise IkError(f"w_task = {w.tolist()}: each element 0 or 1, at least one 1")
+        lo, hi = -self.limits, self.limits
+        q = np.minimum(np.maximum(q, lo), hi)
+        q_rest = q.copy()
+        rows = w.astype(bool)
+        damping = DAMPING**2 * np.eye(int(rows.sum()))
+        projector_eps = 1e-10 * np.eye(int(rows.sum()))
+        p_t, R_t = T_target[:3, 3], T_target[:3, :3]
+        e_pos = e_rot = math.inf
+        for iteration in range(max_iterations + 1):
+            self._set(q)
+            T = self._fkine_set()
+            e = np.concatenate([p_t - T[:3, 3], rotation_vector(R_t @ T[:3, :3].T)]) * w
+            e_pos, e_rot = math.hypot(*e[:3]), math.hypot(*e[3:])
+            if e_pos < TOL_POSITION and e_rot < TOL_ROTATION:
+                return IkResult(q, True, iteration, e_pos, e_rot)
+            if iteration == max_iterations:
+                break
+            J = self._jacob0_set()[rows]
+            JJt = J @ J.T
+            dq0 = self._secondary(q, q_rest)
+            # Task step with the damped pseudo-inverse; the null-space projection uses a
+            # barely regularised one so that the secondary objective cannot leak into the task.
+            dq = J.T @ np.linalg.solve(JJt + damping, e[rows])
+            dq += dq0 - J.T @ np.linalg.solve(JJt + projector_eps, J @ dq0)
+            largest = np.max(np.abs(dq))
+            if largest > MAX_STEP:
+                dq *= MAX_STEP / largest
+            q = np.minimum(np.maximum(q + dq, lo), hi)
+        return IkResult(q, False, max_iterations, e_pos, e_rot)
+
+    def _secondary(self, q, q_rest):
+        """Null-space joint velocity (7,): towards q_rest, away from limits within LIMIT_ZONE."""
+        depth = np.maximum(np.abs(q) - (self.limits - LIMIT_ZONE), 0.0)
+        return NULL_GAIN_REST * (q_rest - q) - NULL_GAIN_LIMIT / LIMIT_ZONE * np.sign(q) * depth

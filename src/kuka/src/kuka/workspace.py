@@ -1,0 +1,147 @@
+"""The workspace of thesis 6.1.3-6.1.4: a hollow sphere segment centred at joint 2.
+
+All positions are of the tool tip, in iiwa_link_0, metres, shape (3,). The workspace is the
+set of points with z in z_limits, distance from joint 2 (0, 0, d1) in sphere_limits and
+azimuth within +-opening_angle/2 of center_line. getConstrainedPosition applies the thesis's
+rules: 1 vertical projection onto a z limit; 2 horizontal projection (along the vector from the
+z axis to the point) onto a sphere limit; 3 projection along the normal of the violated
+opening-angle plane, followed by rule 2 along that plane when the foot lies inside the inner
+sphere, which makes it the closest valid point of the boundary; 4 a point behind the base
+(negative center-line side) or below z = 0, or not finite, raises WorkspaceError.
+
+Working in cylinder coordinates (azimuth, horizontal distance, z) keeps every rule exact for
+any finite input, however far away.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+RULE_Z, RULE_SPHERE, RULE_ANGLE = 1, 2, 4  # teleop_msgs/WorkspaceStatus bit values
+_EPS = 1e-12  # points this close to a boundary count as inside (idempotence)
+
+
+class WorkspaceError(ValueError):
+    """Rule 4: the target lies in a forbidden region (or is not a finite point)."""
+
+
+@dataclass(frozen=True)
+class Constrained:
+    """Result of getConstrainedPosition: the position (3,) [m] and the rules (bitmask)."""
+
+    position: np.ndarray
+    rules: int
+
+    @property
+    def inside(self):
+        return self.rules == 0
+
+
+class Workspace:
+    """Hollow sphere segment about joint 2 at (0, 0, d1) [m]; angles [rad]."""
+
+    def __init__(self, center_line, opening_angle, z_limits, sphere_limits, d1):
+        c = np.asarray(center_line, dtype=float)
+        self.heading = math.atan2(c[1], c[0])  # azimuth of the centre line [rad]
+        self.direction = np.array([math.cos(self.heading), math.sin(self.heading), 0.0])
+        self.half_angle = 0.5 * float(opening_angle)
+        self.z_limits = np.asarray(z_limits, dtype=float)
+        self.sphere_limits = np.asarray(sphere_limits, dtype=float)
+        self.d1 = float(d1)
+
+    @classmethod
+    def from_config(cls, config, model):
+        """From a kuka.config.KukaConfig and a kuka.robot_model.RobotModel."""
+        return cls(
+            config.center_line,
+            config.opening_angle,
+            config.z_limits,
+            config.sphere_limits,
+            model.dh_d[0],
+        )
+
+    def horizontal_limits(self, z):
+        """Allowed horizontal distance [m] from the z axis at height z: (min, max)."""
+        dz2 = (z - self.d1) ** 2
+        inner, outer = self.sphere_limits
+        return math.sqrt(max(inner**2 - dz2, 0.0)), math.sqrt(max(outer**2 - dz2, 0.0))
+
+    def center(self):
+        """Workspace centre (3,) [m] of Appendix B: z = mean of z_limits, distance from joint 2
+        = mean of sphere_limits, on the centre line."""
+        z = float(np.mean(self.z_limits))
+        r = float(np.mean(self.sphere_limits))
+        return math.sqrt(r**2 - (z - self.d1) ** 2) * self.direction + [0.0, 0.0, z]
+
+    def contains(self, p, tol=1e-9):
+        """True when p (3,) [m] is inside the workspace (within `tol`)."""
+        p = np.asarray(p, dtype=float)
+        if not np.all(np.isfinite(p)) or not (
+            self.z_limits[0] - tol <= p[2] <= self.z_limits[1] + tol
+        ):
+            return False
+        r = math.dist(p, (0.0, 0.0, self.d1))
+        azimuth = self._azimuth(p)
+        return (
+            self.sphere_limits[0] - tol <= r <= self.sphere_limits[1] + tol
+            and abs(azimuth) <= self.half_angle + tol
+        )
+
+    def _azimuth(self, p):
+        """Azimuth of p about the z axis, relative to the centre line, in (-pi, pi]."""
+        a = math.atan2(p[1], p[0]) - self.heading
+        return math.atan2(math.sin(a), math.cos(a))
+
+    def getConstrainedPosition(self, p):
+        """The target p (3,) [m] moved inside by rules 1-3, or WorkspaceError (rule 4)."""
+        p = np.asarray(p, dtype=float).reshape(3)
+        if not np.all(np.isfinite(p)):
+            raise WorkspaceError(f"target {p.tolist()} m is not a finite point")
+        if p[2] < 0.0:
+            raise WorkspaceError(f"target {p.tolist()} m is below z = 0 (rule 4)")
+        if float(p[:2] @ self.direction[:2]) < 0.0:
+            raise WorkspaceError(
+                f"target {p.tolist()} m lies behind the base, on the negative side of the "
+                f"centre line {self.direction.round(4).tolist()} (rule 4)"
+            )
+        rules = 0
+        z = float(p[2])
+        zl, zu = self.z_limits
+        if z < zl - _EPS or z > zu + _EPS:  # rule 1
+            z = min(max(z, zl), zu)
+            rules |= RULE_Z
+        azimuth = self._azimuth(p)
+        h = math.hypot(p[0], p[1])
+        h_min, h_max = self.horizontal_limits(z)
+        if h < h_min - _EPS or h > h_max + _EPS:  # rule 2
+            h = min(max(h, h_min), h_max)
+            rules |= RULE_SPHERE
+        if abs(azimuth) > self.half_angle + _EPS:  # rule 3
+            boundary = math.copysign(self.half_angle, azimuth)
+            h = min(max(h * math.cos(azimuth - boundary), h_min), h_max)
+            azimuth = boundary
+            rules |= RULE_ANGLE
+        if rules == 0:
+            return Constrained(p.copy(), 0)
+        a = self.heading + azimuth
+        return Constrained(np.array([h * math.cos(a), h * math.sin(a), z]), rules)
+
+    def boundary_lines(self, samples=24):
+        """Edges of the workspace as polylines (list of (N, 3) arrays) [m], for rviz markers:
+        inner and outer arcs at both z limits, and the sphere arcs in both side planes."""
+        lines = []
+        azimuths = self.heading + np.linspace(-self.half_angle, self.half_angle, samples)
+        zs = np.linspace(self.z_limits[0], self.z_limits[1], samples)
+        for z in self.z_limits:
+            for h in self.horizontal_limits(z):
+                lines.append(np.column_stack([h * np.cos(azimuths), h * np.sin(azimuths), [z] * samples]))
+        for side in (-self.half_angle, self.half_angle):
+            a = self.heading + side
+            for k in range(2):
+                hs = np.array([self.horizontal_limits(z)[k] for z in zs])
+                lines.append(np.column_stack([hs * math.cos(a), hs * math.sin(a), zs]))
+            for z in self.z_limits:  # radial edges of the top and bottom faces
+                h_min, h_max = self.horizontal_limits(z)
+                lines.append(np.array([[h * math.cos(a), h * math.sin(a), z] for h in (h_min, h_max)]))
+        return lines
