@@ -1,0 +1,121 @@
+"""The real-time state machine of kuka_test.py against the simulated iiwa over a real socket."""
+
+import dataclasses
+import time
+
+import numpy as np
+import pytest
+
+from kuka.config import load_config
+from kuka.controller import KukaController, Mode
+from kuka.guard import GuardError
+from kuka.kst_client import KstClient
+from kuka.setup_ros import setupROS
+from kuka.sim_iiwa import SimIiwaServer
+
+CONFIG = dataclasses.replace(load_config(), velocity_ptp=1.0, time_out=0.5)
+TELEOP = setupROS(CONFIG)
+
+
+def run(controller, condition, timeout=30.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        controller.step()
+        if condition():
+            return True
+    return False
+
+
+@pytest.fixture
+def rig(request):
+    fault = getattr(request, "param", None)
+    server = SimIiwaServer(TELEOP.model, port=0, initial_joints=TELEOP.home.joints + 0.05, fault=fault)
+    server.start()
+    client = KstClient("127.0.0.1", server.port, timeout=2.0, connect_timeout=5.0)
+    controller = KukaController(client, TELEOP)
+    yield server, controller
+    client.close()
+    server.stop()
+
+
+def tool_error(server, T):
+    return np.linalg.norm(TELEOP.kinematics.fkine(server.joints)[:3, 3] - T[:3, 3])
+
+
+def test_homes_then_tracks_a_target_then_returns_home_after_time_out(rig):
+    server, controller = rig
+    controller.connect_and_home()
+    assert controller.mode == Mode.AT_HOME
+    assert tool_error(server, TELEOP.home.tool_pose) < 1e-3
+    T = TELEOP.home.tool_pose.copy()
+    T[:3, 3] += [0.02, -0.015, -0.01]
+    controller.set_target(T)
+    controller.step()
+    assert controller.mode == Mode.REAL_TIME
+
+    def reached():
+        controller.set_target(T)
+        return tool_error(server, T) < 1e-3
+
+    assert run(controller, reached)
+    assert run(controller, lambda: controller.mode == Mode.AT_HOME)  # no more targets
+    assert "no target" in controller.reason
+    assert tool_error(server, TELEOP.home.tool_pose) < 1e-3
+
+
+def test_stop_request_holds_in_stopped(rig):
+    server, controller = rig
+    controller.connect_and_home()
+    controller.set_target(TELEOP.home.tool_pose)
+    controller.step()
+    controller.stop("stop requested on /kuka/stop")
+    controller.step()
+    assert controller.mode == Mode.STOPPED
+    assert server.mode == "idle"  # the servo was stopped
+    assert "/kuka/stop" in controller.reason
+
+
+def test_unsafe_command_is_not_sent(rig):
+    server, controller = rig
+    controller.connect_and_home()
+    controller.set_target(TELEOP.home.tool_pose)
+    controller.step()
+    sent = server.servo_target
+    T = np.eye(4)
+    T[:3, 3] = [3.0, 0.0, 0.1]  # unreachable: the IK cannot converge
+    controller.set_target(T)
+    controller.step()
+    assert controller.mode == Mode.STOPPED
+    assert "IK did not converge" in controller.reason
+    np.testing.assert_array_equal(server.servo_target, sent)
+
+
+@pytest.mark.parametrize("rig", [{"nak_after": 8}, {"drop_after": 8}], indirect=True)
+def test_nak_or_dropped_connection_ends_in_stopped_with_the_reason(rig):
+    server, controller = rig
+    controller.connect_and_home()  # 6 commands
+    controller.set_target(TELEOP.home.tool_pose)
+    assert run(controller, lambda: controller.mode == Mode.STOPPED, timeout=10.0)
+    assert controller.reason
+
+
+def test_guard_checks_are_wired_in(rig):
+    _, controller = rig
+    controller.connect_and_home()
+    result = TELEOP.kinematics.ikine(TELEOP.home.tool_pose, TELEOP.home.joints)
+    with pytest.raises(GuardError, match="velocity limit"):
+        controller.guard.check(result, TELEOP.home.joints + 0.1, TELEOP.home.joints, 0.002)
+    with pytest.raises(GuardError, match="joint limits"):
+        q = TELEOP.home.joints.copy()
+        q[1] = TELEOP.model.position_limits[1]
+        controller.guard.check(result, q, q, 0.002)
+
+
+def test_shutdown_goes_home_and_closes(rig):
+    server, controller = rig
+    controller.connect_and_home()
+    controller.set_target(TELEOP.home.tool_pose)
+    controller.step()
+    controller.shutdown()
+    assert not controller.client.connected
+    assert tool_error(server, TELEOP.home.tool_pose) < 1e-3
