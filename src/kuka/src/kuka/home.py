@@ -87,7 +87,7 @@ def home_joints(model, tool_target, center_line, tool_flange):
     q1 = azimuth if forward else _wrap(azimuth - math.pi)
     q7 = _wrap(azimuth - heading)
     # The wrist (joint 6) lies straight above the tool tip: flange length d7 + tool length.
-    wrist = p + [0.0, 0.0, model.dh_d[6] + float(tool_flange[2, 3])]
+    wrist = p + np.array([0.0, 0.0, model.dh_d[6] + float(tool_flange[2, 3])])
     s = math.hypot(wrist[0], wrist[1])  # horizontal reach from the base axis
     h = wrist[2] - model.dh_d[0]
     upper, fore = model.dh_d[2], model.dh_d[4]

@@ -20,7 +20,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import PyKDL as kdl
+import PyKDL as kdl  # noqa: N813 (the usual alias)
 
 #: Convergence tolerances: 1 um and 1e-5 rad (the tests require 0.01 mm and 0.01 deg).
 TOL_POSITION = 1e-6

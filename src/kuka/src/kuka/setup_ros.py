@@ -52,7 +52,7 @@ def setupROS(config, ws_center=None):
             f"(z_limits, sphere_limits, opening_angle, center_line of the config)"
         )
     if not config.use_home_pos:
-        target = center + [0.0, 0.0, HOME_OFFSET_Z]
+        target = center + np.array([0.0, 0.0, HOME_OFFSET_Z])
         if not workspace.contains(target):
             raise SetupError(
                 f"home tool tip {np.round(target, 4).tolist()} m ({HOME_OFFSET_Z} m above "

@@ -135,7 +135,9 @@ class Workspace:
         zs = np.linspace(self.z_limits[0], self.z_limits[1], samples)
         for z in self.z_limits:
             for h in self.horizontal_limits(z):
-                lines.append(np.column_stack([h * np.cos(azimuths), h * np.sin(azimuths), [z] * samples]))
+                lines.append(
+                    np.column_stack([h * np.cos(azimuths), h * np.sin(azimuths), [z] * samples])
+                )
         for side in (-self.half_angle, self.half_angle):
             a = self.heading + side
             for k in range(2):
@@ -143,5 +145,7 @@ class Workspace:
                 lines.append(np.column_stack([hs * math.cos(a), hs * math.sin(a), zs]))
             for z in self.z_limits:  # radial edges of the top and bottom faces
                 h_min, h_max = self.horizontal_limits(z)
-                lines.append(np.array([[h * math.cos(a), h * math.sin(a), z] for h in (h_min, h_max)]))
+                lines.append(
+                    np.array([[h * math.cos(a), h * math.sin(a), z] for h in (h_min, h_max)])
+                )
         return lines

@@ -29,7 +29,9 @@ def run(controller, condition, timeout=30.0):
 @pytest.fixture
 def rig(request):
     fault = getattr(request, "param", None)
-    server = SimIiwaServer(TELEOP.model, port=0, initial_joints=TELEOP.home.joints + 0.05, fault=fault)
+    server = SimIiwaServer(
+        TELEOP.model, port=0, initial_joints=TELEOP.home.joints + 0.05, fault=fault
+    )
     server.start()
     client = KstClient("127.0.0.1", server.port, timeout=2.0, connect_timeout=5.0)
     controller = KukaController(client, TELEOP)

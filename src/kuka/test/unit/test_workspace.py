@@ -35,7 +35,7 @@ def test_thesis_target_and_centre_are_inside_the_default_workspace():
 
 def test_rule_1_projects_vertically():
     c = WS.center()
-    r = WS.getConstrainedPosition(c + [0, 0, 0.5])
+    r = WS.getConstrainedPosition(c + np.array([0, 0, 0.5]))
     assert r.rules & RULE_Z
     assert r.position[2] == pytest.approx(CONFIG.z_limits[1])
     r = WS.getConstrainedPosition([c[0], c[1], 0.001])
@@ -90,9 +90,7 @@ def test_any_input_ends_inside_or_raises(p):
 
 
 @settings(max_examples=300, deadline=None)
-@given(
-    st.floats(0.0, 1.0), st.floats(0.0, 1.0), st.floats(-1.0, 1.0)
-)
+@given(st.floats(0.0, 1.0), st.floats(0.0, 1.0), st.floats(-1.0, 1.0))
 def test_points_inside_are_unchanged(fz, fr, fa):
     z = CONFIG.z_limits[0] + fz * np.ptp(CONFIG.z_limits)
     r = CONFIG.sphere_limits[0] + fr * np.ptp(CONFIG.sphere_limits)

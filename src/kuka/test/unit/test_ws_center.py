@@ -32,7 +32,11 @@ def test_round_trip(tmp_path):
 
 @pytest.mark.parametrize(
     "text",
-    ["1,2,3\n4,5,6\n", "2,0,0,0\n0,1,0,0\n0,0,1,0\n0,0,0,1\n", "-1,0,0,0\n0,1,0,0\n0,0,1,0\n0,0,0,1\n"],
+    [
+        "1,2,3\n4,5,6\n",
+        "2,0,0,0\n0,1,0,0\n0,0,1,0\n0,0,0,1\n",
+        "-1,0,0,0\n0,1,0,0\n0,0,1,0\n0,0,0,1\n",
+    ],
 )
 def test_bad_files_are_rejected(tmp_path, text):
     path = tmp_path / "bad.csv"
