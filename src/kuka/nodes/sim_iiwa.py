@@ -31,6 +31,8 @@ def load_params(get_param):
         "initial_joints": get_param("~initial_joints", list(DEFAULT_INITIAL_JOINTS_DEG)),
         "rate": get_param("~rate", 1000.0),
         "servo_step_limit": get_param("~servo_step_limit", 0.07),
+        # Tests only (kuka-core): {"nak_after": N} or {"drop_after": N}, see SimIiwaServer.
+        "fault": get_param("~fault", {}),
     }
     for key in ("robot", "flange", "host"):
         if not isinstance(params[key], str) or not params[key]:
@@ -63,6 +65,7 @@ def make_server(params):
         initial_joints=np.radians(params["initial_joints"]),
         rate=params["rate"],
         servo_step_limit=params["servo_step_limit"],
+        fault=params["fault"] or None,
     )
 
 

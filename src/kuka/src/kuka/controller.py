@@ -92,7 +92,7 @@ class KukaController:
         try:
             self._step()
         except (KstError, GuardError) as e:
-            self._fault(str(e))
+            self.fault(str(e))
 
     def _fresh_target(self):
         with self._lock:
@@ -147,7 +147,7 @@ class KukaController:
             self.client.realTime_stopDirectServoJoints()
         self._set_mode(Mode.STOPPED, reason)
 
-    def _fault(self, reason):
+    def fault(self, reason):
         """Stop the servo if the connection still works; hold in STOPPED with the reason."""
         if self.mode == Mode.REAL_TIME and self.client.connected:
             try:

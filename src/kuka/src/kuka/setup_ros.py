@@ -61,3 +61,13 @@ def setupROS(config, ws_center=None):
         home = home_joints(model, target, config.center_line, kinematics.tool)
     mapping = HapticToToolMapping(config.center_line, home.tool_position, config.scaling_factor)
     return Teleop(config, model, kinematics, workspace, center, home, mapping)
+
+
+def load_teleop(config_file, ws_center_file):
+    """setupROS of a config file and a KukaTWS.csv ("" or None: the centre of the limits)."""
+    from kuka.config import load_config
+    from kuka.ws_center import read_ws_center
+
+    config = load_config(config_file)
+    ws_center = read_ws_center(ws_center_file)[:3, 3] if ws_center_file else None
+    return setupROS(config, ws_center)

@@ -1,0 +1,32 @@
+<launch>
+  <!-- Robot side of the teleoperation (thesis 6.1): kuka_test.py, listener.py, the URDF. -->
+  <arg name="sim" default="true" doc="true: simulated iiwa (sim_iiwa.py) on 127.0.0.1; false: the real robot at robot_ip"/>
+  <arg name="robot" default="LBR7R800" doc="LBR7R800 | LBR14R820 (must match robot in the config)"/>
+  <arg name="robot_ip" default="" doc="robot controller address; required when sim is false"/>
+  <arg name="port" default="30001" doc="KST server port (1..65535)"/>
+  <arg name="config" default="$(find kuka)/config/kuka_params_rt.yaml" doc="kuka_params_rt.yaml"/>
+  <arg name="ws_center_file" default="$(find kuka)/config/KukaTWS.csv" doc="T_KUKA^WS in mm; empty: centre of the limits"/>
+
+  <!-- A real run must name the robot: fail fast instead of guessing an address. -->
+  <param unless="$(arg sim)" name="kuka_test/robot_ip" value="$(eval arg('robot_ip') or _fail_robot_ip_required_with_sim_false)"/>
+
+  <param name="robot_description" command="$(find kuka)/nodes/make_urdf.py --robot $(arg robot) --config $(arg config)"/>
+  <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher"/>
+
+  <node if="$(arg sim)" name="sim_iiwa" pkg="kuka" type="sim_iiwa.py" output="screen" required="true">
+    <param name="robot" value="$(arg robot)"/>
+    <param name="port" value="$(arg port)"/>
+  </node>
+
+  <node name="kuka_test" pkg="kuka" type="kuka_test.py" output="screen" required="true">
+    <param name="sim" value="$(arg sim)"/>
+    <param name="port" value="$(arg port)"/>
+    <param name="config" value="$(arg config)"/>
+    <param name="ws_center_file" value="$(arg ws_center_file)"/>
+  </node>
+
+  <node name="listener" pkg="kuka" type="listener.py" output="screen" required="true">
+    <param name="config" value="$(arg config)"/>
+    <param name="ws_center_file" value="$(arg ws_center_file)"/>
+  </node>
+</launch>

@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+"""listener.py (thesis 6.1.1, Appendix C): haptic pose -> scaled, constrained tool-tip target.
+
+Subscribes /HapticDev/pose (PoseStamped, sigma7_base). Publishes on every sample /Pose4kuka
+(PoseStamped in iiwa_link_0, the sample's stamp, the home tool orientation) and
+/kuka/workspace_status (teleop_msgs/WorkspaceStatus); /kuka/workspace_markers (latched
+MarkerArray: the workspace boundary) and /kuka/target_markers (raw and constrained target).
+A target in a forbidden region (rule 4) is published as an error and shuts the node down
+(exit 1), as the thesis says. Params: ~config (kuka_params_rt.yaml), ~ws_center_file
+(KukaTWS.csv; empty: the centre of the configured limits).
+"""
+
+import sys
+
+import rospy
+from geometry_msgs.msg import PoseStamped
+from visualization_msgs.msg import MarkerArray
+
+from kuka import conversions
+from kuka.config import CONFIG_FILE, ConfigError
+from kuka.home import HomeError
+from kuka.setup_ros import SetupError, load_teleop
+from kuka.workspace import WorkspaceError
+from kuka.ws_center import WS_CENTER_FILE, WsCenterError
+from teleop_msgs.msg import WorkspaceStatus
+
+BASE = "iiwa_link_0"
+HAPTIC_FRAME = "sigma7_base"
+
+
+def teleop_from_params():
+    """setupROS from the node's parameters (read here, once)."""
+    config_file = rospy.get_param("~config", str(CONFIG_FILE))
+    ws_file = rospy.get_param("~ws_center_file", str(WS_CENTER_FILE))
+    teleop = load_teleop(config_file, ws_file)
+    rospy.loginfo(
+        "%s: config %s, ws_center_file %r: %s; workspace centre %s m, home tool tip %s m",
+        rospy.get_name(),
+        config_file,
+        ws_file,
+        teleop.config,
+        teleop.ws_center.round(4).tolist(),
+        teleop.home.tool_position.round(4).tolist(),
+    )
+    return teleop
+
+
+class Listener:
+    def __init__(self, teleop):
+        self.teleop = teleop
+        self.failed = None
+        self.pose_pub = rospy.Publisher("/Pose4kuka", PoseStamped, queue_size=1)
+        self.status_pub = rospy.Publisher("/kuka/workspace_status", WorkspaceStatus, queue_size=1)
+        self.target_pub = rospy.Publisher("/kuka/target_markers", MarkerArray, queue_size=1)
+        markers = rospy.Publisher("/kuka/workspace_markers", MarkerArray, queue_size=1, latch=True)
+        markers.publish(
+            conversions.line_markers(teleop.workspace.boundary_lines(), BASE, rospy.Time.now())
+        )
+        rospy.Subscriber("/HapticDev/pose", PoseStamped, self.on_haptic_pose, queue_size=1)
+
+    def on_haptic_pose(self, msg):
+        if msg.header.frame_id not in (HAPTIC_FRAME, ""):
+            rospy.logwarn_throttle(5.0, "ignoring /HapticDev/pose in frame %r", msg.header.frame_id)
+            return
+        raw = self.teleop.mapping.haptic_to_robot(conversions.position(msg.pose.position))
+        status = WorkspaceStatus(header=msg.header, raw=conversions.to_point(raw))
+        status.header.frame_id = BASE
+        try:
+            constrained = self.teleop.workspace.getConstrainedPosition(raw)
+        except WorkspaceError as e:
+            status.rules_applied = WorkspaceStatus.RULE_FORBIDDEN
+            status.error = str(e)
+            self.status_pub.publish(status)
+            self.failed = str(e)
+            rospy.logfatal("%s: %s: shutting down (thesis 6.1.4 rule 4)", rospy.get_name(), e)
+            rospy.signal_shutdown(str(e))
+            return
+        status.constrained = conversions.to_point(constrained.position)
+        status.inside = constrained.inside
+        status.rules_applied = constrained.rules
+        T = self.teleop.home.tool_pose.copy()
+        T[:3, 3] = constrained.position
+        out = PoseStamped(pose=conversions.matrix_to_pose(T))
+        out.header.stamp, out.header.frame_id = msg.header.stamp, BASE
+        self.pose_pub.publish(out)
+        self.status_pub.publish(status)
+        if self.target_pub.get_num_connections():
+            stamp = msg.header.stamp
+            array = MarkerArray()
+            array.markers.append(conversions.sphere_marker(raw, BASE, stamp, "raw", (1, 0, 0, 0.8)))
+            array.markers.append(
+                conversions.sphere_marker(
+                    constrained.position, BASE, stamp, "constrained", (0, 1, 0, 0.8)
+                )
+            )
+            self.target_pub.publish(array)
+
+
+def main():
+    rospy.init_node("listener")
+    try:
+        listener = Listener(teleop_from_params())
+    except (ConfigError, WsCenterError, SetupError, HomeError) as e:
+        rospy.logfatal("%s: %s", rospy.get_name(), e)
+        sys.exit(1)
+    rospy.spin()
+    if listener.failed:
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()
