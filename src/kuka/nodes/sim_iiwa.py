@@ -31,8 +31,6 @@ def load_params(get_param):
         "initial_joints": get_param("~initial_joints", list(DEFAULT_INITIAL_JOINTS_DEG)),
         "rate": get_param("~rate", 1000.0),
         "servo_step_limit": get_param("~servo_step_limit", 0.07),
-        # Tests only (kuka-core): {"nak_after": N} or {"drop_after": N}, see SimIiwaServer.
-        "fault": get_param("~fault", {}),
     }
     for key in ("robot", "flange", "host"):
         if not isinstance(params[key], str) or not params[key]:
@@ -55,7 +53,7 @@ def load_params(get_param):
     return params
 
 
-def make_server(params):
+def make_server(params, fault=None):
     """The SimIiwaServer of validated params (raises RobotModelError, SimIiwaError)."""
     model = load_robot_model(params["robot"], params["flange"])
     return SimIiwaServer(
@@ -65,7 +63,7 @@ def make_server(params):
         initial_joints=np.radians(params["initial_joints"]),
         rate=params["rate"],
         servo_step_limit=params["servo_step_limit"],
-        fault=params["fault"] or None,
+        fault=fault,
     )
 
 
@@ -74,7 +72,8 @@ class SimIiwaNode:
 
     def __init__(self):
         self.params = load_params(rospy.get_param)
-        self.server = make_server(self.params)
+        # ~fault, tests only (added by kuka-core): {nak_after: N} or {drop_after: N}.
+        self.server = make_server(self.params, rospy.get_param("~fault", {}) or None)
 
     def run(self):
         self.server.start()
