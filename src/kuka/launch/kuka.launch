@@ -25,6 +25,9 @@
     <param name="ws_center_file" value="$(arg ws_center_file)"/>
   </node>
 
+  <arg name="rviz" default="false" doc="true: open rviz/workspace.rviz (needs a display)"/>
+  <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz" args="-d $(find kuka)/rviz/workspace.rviz"/>
+
   <node name="listener" pkg="kuka" type="listener.py" output="screen" required="true">
     <param name="config" value="$(arg config)"/>
     <param name="ws_center_file" value="$(arg ws_center_file)"/>
