@@ -1,0 +1,125 @@
+#!/usr/bin/env python3
+"""task_report.py: watch one simulated drilling task and print its report (`make demo`).
+
+Subscribes /kuka/ws_center, /kuka/state (measured tool tip), /kuka/workspace_status,
+/HapticDev/state, /sim_operator/phase, and, for the end-to-end latency, /kuka/command
+(header.stamp = the haptic sample's stamp) and /sim_iiwa/command (header.stamp = arrival at
+the simulated server), matched by their joint values as the protocol rounds them (1e-4 rad).
+Prints the report when the operator is DONE and exits 0; exits 1 on ~timeout.
+
+Params: ~kuka_config, ~sim_world, ~markers_config, ~cad_config (the camera package's ground
+truth), ~depth (the operator's drilling depth, m), ~timeout (s), ~report_file ("" = none).
+"""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import rospkg
+import rospy
+from geometry_msgs.msg import PoseStamped
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+
+from camera.chain import CadConfig
+from camera.markers import MarkerConfig
+from camera.sim_world import SimWorld
+from kuka.config import CONFIG_FILE, load_config
+from kuka.robot_model import load_robot_model
+from kuka.workspace import Workspace
+from omni.task_report import TaskReport
+from teleop_msgs.msg import HapticState, KukaState, WorkspaceStatus
+
+WORKSPACE_TOLERANCE = 1e-4  # m: measured tool tips may sit this far outside (servo tracking)
+
+
+def ground_truth():
+    """The simulated world's hole mouth (3,) in iiwa_link_0 [m]."""
+    config = Path(rospkg.RosPack().get_path("camera")) / "config"
+    world = SimWorld.load(
+        rospy.get_param("~sim_world", str(config / "sim_world.yaml")),
+        MarkerConfig.load(rospy.get_param("~markers_config", str(config / "markers.yaml"))),
+    )
+    cad = CadConfig.load(rospy.get_param("~cad_config", str(config / "cad.yaml")))
+    return world.ws_center(cad.cut_to_ws_mm)[:3, 3]
+
+
+class TaskReportNode:
+    def __init__(self):
+        config = load_config(rospy.get_param("~kuka_config", str(CONFIG_FILE)))
+        workspace = Workspace.from_config(config, load_robot_model(config.robot, config.flange))
+
+        def inside(p):
+            c = workspace.getConstrainedPosition(p).position
+            return np.linalg.norm(c - p) <= WORKSPACE_TOLERANCE
+
+        self.report = TaskReport(ground_truth(), float(rospy.get_param("~depth", 0.008)), inside)
+        self.timeout = float(rospy.get_param("~timeout", 600.0))
+        self.report_file = rospy.get_param("~report_file", "")
+        self.phase = "WAITING"
+        self._sent = {}
+        rospy.Subscriber("/kuka/ws_center", PoseStamped, self._on_centre, queue_size=1)
+        rospy.Subscriber("/kuka/state", KukaState, self._on_kuka, queue_size=10)
+        rospy.Subscriber("/kuka/workspace_status", WorkspaceStatus, self._on_status, queue_size=100)
+        rospy.Subscriber("/HapticDev/state", HapticState, self._on_haptic, queue_size=10)
+        rospy.Subscriber("/sim_operator/phase", String, self._on_phase, queue_size=10)
+        rospy.Subscriber("/kuka/command", JointState, self._on_sent, queue_size=1000)
+        rospy.Subscriber("/sim_iiwa/command", JointState, self._on_arrived, queue_size=1000)
+
+    def _on_centre(self, msg):
+        p = msg.pose.position
+        self.report.calibrated = np.array([p.x, p.y, p.z])
+
+    def _on_kuka(self, msg):
+        if msg.measured and self.phase not in ("WAITING", "PRESS_BUTTON"):
+            p = msg.tool_pose.position
+            self.report.add_tool([p.x, p.y, p.z], self.phase)
+
+    def _on_status(self, msg):
+        if self.phase not in ("WAITING", "PRESS_BUTTON"):
+            self.report.add_target(msg.rules_applied, msg.error)
+
+    def _on_haptic(self, msg):
+        if msg.state == HapticState.MAIN_LOOP:
+            self.report.loop_rates.append(msg.loop_rate)
+
+    def _on_phase(self, msg):
+        self.phase = msg.data
+
+    @staticmethod
+    def _key(msg):
+        return tuple(np.round(msg.position, 4))
+
+    def _on_sent(self, msg):
+        self._sent[self._key(msg)] = msg.header.stamp.to_sec()
+        if len(self._sent) > 5000:
+            self._sent.pop(next(iter(self._sent)))
+
+    def _on_arrived(self, msg):
+        stamp = self._sent.pop(self._key(msg), None)
+        if stamp is not None:
+            self.report.latencies.append(msg.header.stamp.to_sec() - stamp)
+
+    def run(self):
+        deadline = rospy.Time.now() + rospy.Duration(self.timeout)
+        while not rospy.is_shutdown() and self.phase != "DONE":
+            if rospy.Time.now() > deadline:
+                print(self.report.text())
+                print(f"task not finished after {self.timeout:.0f} s (phase {self.phase})")
+                return 1
+            rospy.sleep(0.2)
+        rospy.sleep(1.0)  # the last samples of the withdrawal
+        text = self.report.text()
+        print(text, flush=True)
+        if self.report_file:
+            Path(self.report_file).write_text(text + "\n")
+        return 0 if self.report.violations == 0 else 1
+
+
+def main():
+    rospy.init_node("task_report")
+    sys.exit(TaskReportNode().run())
+
+
+if __name__ == "__main__":
+    main()

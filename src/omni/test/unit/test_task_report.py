@@ -1,0 +1,45 @@
+"""The drilling-task report: errors at the hole bottom, violations, latency percentiles."""
+
+import numpy as np
+import pytest
+
+from omni.task_report import TaskReport
+
+TRUTH = np.array([0.66, -0.22, 0.089])
+
+
+def inside(p):
+    return p[2] >= 0.04
+
+
+def test_hole_errors_come_from_the_deepest_drill_sample():
+    r = TaskReport(TRUTH, depth=0.008, inside=inside)
+    r.add_tool(TRUTH + [0.002, 0.0, -0.010], "DESCEND")  # deeper, but not drilling
+    r.add_tool(TRUTH + [0.0003, 0.0004, -0.0079], "DRILL")
+    r.add_tool(TRUTH + [0.0, 0.0, -0.004], "DRILL")
+    f = r.figures()
+    assert f["hole_axis_error"] == pytest.approx(0.0005)
+    assert f["depth_error"] == pytest.approx(-0.0001)
+
+
+def test_violations_count_outside_samples_and_refused_targets():
+    r = TaskReport(TRUTH, depth=0.008, inside=inside)
+    r.add_tool([0.6, -0.2, 0.03], "APPROACH")
+    r.add_tool([0.6, -0.2, 0.05], "APPROACH")
+    r.add_target(rules_applied=8, error="behind the base")
+    r.add_target(rules_applied=1, error="")
+    r.add_target(rules_applied=0, error="")
+    f = r.figures()
+    assert (f["violations"], f["constrained"], f["targets"]) == (2, 1, 3)
+
+
+def test_unmeasured_figures_say_so():
+    r = TaskReport(TRUTH, depth=0.008, inside=inside)
+    assert r.figures()["calibration_error"] is None
+    assert "not measured" in r.text()
+    r.calibrated = TRUTH + [0.0003, 0.0, 0.0004]
+    r.latencies = list(np.linspace(0.001, 0.002, 101))
+    f = r.figures()
+    assert f["calibration_error"] == pytest.approx(0.0005)
+    assert f["latency_p50"] == pytest.approx(0.0015)
+    assert "0.500 mm" in r.text()
