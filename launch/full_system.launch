@@ -1,0 +1,58 @@
+<launch>
+  <!-- The whole platform of the thesis (chapters 4, 6, 7): robot, haptic station, camera.
+       Sequence: camera calibration at the calibration pose (camera_calibration:=true) or the
+       CAD values -> workspace centre (/kuka/ws_center, KukaTWS.csv) and home pose -> robot PTP
+       home while the haptic handle is held at its origin (HOMING) -> MAIN_LOOP when the user
+       presses button 1. Everything is simulated by default; real hardware is chosen here. -->
+  <arg name="sim" default="true"
+       doc="true: simulated iiwa (KST protocol on 127.0.0.1) and, with device:=sim and camera_driver:=sim, no hardware at all; false: the real robot at robot_ip"/>
+  <arg name="robot" default="LBR7R800" doc="LBR7R800 | LBR14R820; must match `robot` in kuka_config"/>
+  <arg name="robot_ip" default="" doc="robot controller address (the KST server); required when sim is false"/>
+  <arg name="port" default="30001" doc="KST server TCP port, 1..65535"/>
+  <arg name="device" default="$(eval 'sim' if arg('sim') else 'forcedimension')"
+       doc="haptic device: sim (simulated Sigma.7) | forcedimension (Force Dimension SDK); default follows sim"/>
+  <arg name="camera_driver" default="$(eval 'sim' if arg('sim') else 'real')"
+       doc="sim (simulated Acusense rendering the sim world from tf) | real (run your camera's ROS driver, see docs/camera.md); default follows sim"/>
+  <arg name="haptic_feedback" default="true" doc="prism and guide forces at start (viscosity is always on); /omni/set_feedback switches them"/>
+  <arg name="camera_calibration" default="true"
+       doc="true: camera mode (move to the calibration pose, measure T_DIVOT^CUT with the markers); false: CAD mode (65 mm along x)"/>
+  <arg name="rviz" default="$(eval optenv('DISPLAY', '') != '')" doc="open the three rviz views (default: when a display exists)"/>
+  <arg name="operator" default="false" doc="true: the simulated operator (sim_operator.py) does the task on the simulated handle"/>
+  <arg name="kuka_config" default="$(find kuka)/config/kuka_params_rt.yaml" doc="kuka_params_rt.yaml (thesis Table 3)"/>
+  <arg name="output_dir" default="$(optenv ROS_HOME /tmp)" doc="where computation.py writes KukaTWS.csv for this run (mm)"/>
+  <arg name="publish_commands" default="false" doc="true: publish /kuka/command and /sim_iiwa/command for the latency report"/>
+
+  <include file="$(find kuka)/launch/kuka.launch">
+    <arg name="sim" value="$(arg sim)"/>
+    <arg name="robot" value="$(arg robot)"/>
+    <arg name="robot_ip" value="$(arg robot_ip)"/>
+    <arg name="port" value="$(arg port)"/>
+    <arg name="config" value="$(arg kuka_config)"/>
+    <arg name="ws_center_source" value="topic"/>
+    <arg name="calibrate" value="$(arg camera_calibration)"/>
+    <arg name="publish_commands" value="$(arg publish_commands)"/>
+  </include>
+
+  <include file="$(find camera)/launch/camera.launch">
+    <arg name="driver" value="$(arg camera_driver)"/>
+    <arg name="camera_calibration" value="$(arg camera_calibration)"/>
+    <arg name="output_csv" value="$(arg output_dir)/KukaTWS.csv"/>
+  </include>
+
+  <include file="$(find omni)/launch/omni_node.launch">
+    <arg name="device" value="$(arg device)"/>
+    <arg name="haptic_feedback" value="$(arg haptic_feedback)"/>
+    <arg name="kuka_config" value="$(arg kuka_config)"/>
+    <arg name="registration" value="topic"/>
+  </include>
+
+  <node if="$(arg operator)" pkg="omni" type="sim_operator.py" name="sim_operator" output="screen">
+    <param name="kuka_config" value="$(arg kuka_config)"/>
+  </node>
+
+  <group if="$(arg rviz)">
+    <node pkg="rviz" type="rviz" name="rviz_workspace" args="-d $(dirname)/workspace_inspection.rviz"/>
+    <node pkg="rviz" type="rviz" name="rviz_virtual_environment" args="-d $(dirname)/virtual_environment.rviz"/>
+    <node pkg="rviz" type="rviz" name="rviz_tool_tip" args="-d $(dirname)/tool_tip_view.rviz"/>
+  </group>
+</launch>

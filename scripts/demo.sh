@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# `make demo`: the whole task in simulation, headless (rviz too when a display exists):
+# camera calibration, homing, the simulated operator drilling the hole with haptic feedback,
+# then the report. Extra arguments go to full_system.launch (e.g. haptic_feedback:=false).
+set -o pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+# shellcheck disable=SC1091
+source scripts/env.sh
+RUN="$ROOT/build/demo"
+rm -rf "$RUN" && mkdir -p "$RUN"
+export ROS_HOME="$RUN"
+# A master of its own on a free port: the demo never joins (or breaks) another ROS system.
+port=$(python -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+export ROS_MASTER_URI="http://127.0.0.1:$port"
+echo "demo: full_system.launch in simulation (master $ROS_MASTER_URI, logs in build/demo)"
+roslaunch -p "$port" launch/full_system.launch operator:=true publish_commands:=true \
+  output_dir:="$RUN" "$@" >"$RUN/roslaunch.log" 2>&1 &
+launch=$!
+trap 'kill -INT $launch 2>/dev/null; wait $launch 2>/dev/null' EXIT
+sleep 3
+echo "demo: calibrating, homing, then the simulated operator drills (a few minutes)"
+rosrun omni task_report.py _timeout:=900 _report_file:="$RUN/report.txt"
+status=$?
+if ((status != 0)); then
+  echo "demo: FAILED (exit $status); the last lines of build/demo/roslaunch.log:"
+  tail -n 30 "$RUN/roslaunch.log"
+fi
+exit $status
