@@ -1,0 +1,133 @@
+"""The haptic loop: its own thread at a fixed rate (1 kHz), never a ROS callback.
+
+Each step: read the device (position, velocity, rotation, buttons), compute the force with the
+controller, send it, hand the sample to ``on_step`` (the node publishes from there with
+pre-built messages), then wait for the next period. Pacing: sleep until ``spin`` seconds before
+the deadline (releasing the GIL for the other threads), then busy-wait on time.perf_counter.
+Deadlines advance by whole periods, so the mean rate stays at ``rate`` even when a step is late.
+"""
+
+import contextlib
+import threading
+import time
+from collections import deque
+
+import numpy as np
+
+from omni.device import DeviceError
+
+
+class LoopStatistics:
+    """Periods of the last ``window`` steps [s]; ``snapshot`` is safe from another thread."""
+
+    def __init__(self, nominal_period, window=1000):
+        self.nominal_period = nominal_period
+        self.periods = deque(maxlen=window)
+        self.overruns = 0
+        self.steps = 0
+
+    def add(self, period):
+        self.periods.append(period)
+        self.steps += 1
+        if period > 2.0 * self.nominal_period:
+            self.overruns += 1
+
+    def snapshot(self):
+        """dict: rate [Hz], period_mean, period_jitter (std), period_max [s], overruns, steps."""
+        p = np.array(self.periods)
+        if len(p) == 0:
+            return {
+                "rate": 0.0,
+                "period_mean": 0.0,
+                "period_jitter": 0.0,
+                "period_max": 0.0,
+                "overruns": self.overruns,
+                "steps": self.steps,
+            }
+        mean = float(p.mean())
+        return {
+            "rate": 1.0 / mean if mean > 0 else 0.0,
+            "period_mean": mean,
+            "period_jitter": float(p.std()),
+            "period_max": float(p.max()),
+            "overruns": self.overruns,
+            "steps": self.steps,
+        }
+
+
+class HapticSample:
+    """What one step produced (sigma7_base, SI): read by the publishers."""
+
+    __slots__ = ("buttons", "force", "position", "rotation", "stamp", "velocity")
+
+
+class HapticLoop:
+    """Runs ``controller.step`` against ``device`` at ``rate`` [Hz] in a daemon thread."""
+
+    def __init__(self, device, controller, rate=1000.0, spin=0.0003, on_step=None):
+        if not 100.0 <= rate <= 5000.0:
+            raise ValueError(f"haptic rate = {rate}: allowed range [100, 5000] Hz")
+        self.device = device
+        self.controller = controller
+        self.period = 1.0 / rate
+        self.spin = float(spin)
+        self.on_step = on_step
+        self.stats = LoopStatistics(self.period)
+        self.error = None
+        self.sample = None
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, name="haptic_loop", daemon=True)
+
+    def start(self):
+        self._thread.start()
+
+    def stop(self, timeout=1.0):
+        self._stop.set()
+        if self._thread.is_alive():
+            self._thread.join(timeout)
+
+    @property
+    def running(self):
+        return self._thread.is_alive()
+
+    def step_once(self):
+        """One step without pacing; returns the HapticSample."""
+        d = self.device
+        position = d.get_position()
+        velocity = d.get_linear_velocity()
+        buttons = d.get_buttons()
+        force = self.controller.step(position, velocity, buttons)
+        d.set_force_and_torque(force, None)
+        s = HapticSample()
+        s.stamp, s.position, s.velocity = time.time(), position, velocity
+        s.rotation, s.buttons, s.force = d.get_rotation(), buttons, force
+        self.sample = s
+        if self.on_step is not None:
+            self.on_step(s)
+        return s
+
+    def _run(self):
+        clock = time.perf_counter
+        next_deadline = clock() + self.period
+        last = None
+        try:
+            while not self._stop.is_set():
+                now = clock()
+                if last is not None:
+                    self.stats.add(now - last)
+                last = now
+                self.step_once()
+                remaining = next_deadline - clock()
+                if remaining > self.spin:
+                    time.sleep(remaining - self.spin)
+                while clock() < next_deadline:
+                    pass
+                next_deadline += self.period
+                if clock() - next_deadline > 10 * self.period:  # far behind: do not burst
+                    next_deadline = clock() + self.period
+        except (DeviceError, ValueError, FloatingPointError) as exc:
+            self.error = exc
+        finally:
+            self.controller.machine.stop()
+            with contextlib.suppress(DeviceError):
+                self.device.set_force_and_torque(np.zeros(3), None)
