@@ -135,3 +135,21 @@ def funnel_guide(height, hole_diameter, outer_radius, funnel_depth, neck, segmen
         _wall(hole_bottom, funnel_bottom, n, outward=False),  # through-hole faces the axis
     ]
     return TriangleMesh(V, np.concatenate(faces), "guide")
+
+
+PRISM_KEYS = ("size", "hole_diameter", "hole_depth", "segments")
+GUIDE_KEYS = ("height", "hole_diameter", "outer_radius", "funnel_depth", "neck", "segments")
+
+
+def meshes_from_config(config):
+    """(prism, guide) TriangleMesh from the dict of config/scene.yaml (every key required)."""
+    for part, keys in (("prism", PRISM_KEYS), ("guide", GUIDE_KEYS)):
+        given = set(config.get(part, {}))
+        if given != set(keys):
+            raise MeshError(
+                f"scene config '{part}': keys {sorted(given)}, expected exactly {sorted(keys)}"
+            )
+    extra = set(config) - {"prism", "guide"}
+    if extra:
+        raise MeshError(f"scene config: unknown sections {sorted(extra)}")
+    return prism_with_hole(**config["prism"]), funnel_guide(**config["guide"])

@@ -1,0 +1,32 @@
+# omni_node.py parameters (SI units, radians). omni_node.launch loads them into ~ ; the launch
+# args `device` and `haptic_feedback` override the first two. Every key is read (OmniConfig).
+device: sim                # sim | forcedimension
+haptic_feedback: true      # prism and guide forces (viscosity is always on, as in the thesis)
+loop_rate: 1000.0          # Hz, haptic loop
+spin_time: 0.0003          # s, busy-wait before each deadline (the rest of the period sleeps)
+pose_decimation: 1         # publish /HapticDev/pose every N haptic steps (1: 1 kHz)
+force_decimation: 10       # publish /HapticDev/force every N haptic steps
+state_rate: 20.0           # Hz, /HapticDev/state
+marker_rate: 30.0          # Hz, /omni/markers and the sigma7_handle tf
+# Registration with the robot's work area (the full-system launch sets these from the kuka
+# config): centre line and scaling of Appendix C, workspace centre T_KUKA^WS (iiwa_link_0, m),
+# home offset of Appendix B (tool tip above the workspace centre at the home pose).
+center_line: [0.95, -0.31, 0.0]
+scaling_factor: 0.8
+ws_center: [0.655, -0.226, 0.0889]
+home_offset: 0.015
+# Meshes in the work-area frame (m; origin at the hole mouth, z up, x along the centre line),
+# relative to the omni package or absolute; any closed outward-wound STL can replace them.
+prism_mesh: meshes/prism.stl
+guide_mesh: meshes/guide.stl
+prism_stiffness: 60000.0   # N/m, thesis: 15 x the device maximum; clamped to 4000 (see docs)
+guide_stiffness: 4000.0    # N/m
+viscosity: 5.0             # N s/m, viscous sphere
+viscous_radius: 0.1        # m, sphere centred on the handle origin (covers the 0.075 m workspace)
+homing_stiffness: 500.0    # N/m, thesis 6.2.3
+homing_damping: 80.0       # N s/m, thesis 6.2.3; clamped to the Sigma.7's 30
+grid_cell: 0.004           # m, broad-phase grid cell (sigma7_base)
+sim_mass: 0.3              # kg, simulated handle
+sim_friction: 1.0          # N s/m, simulated handle
+sim_hand_stiffness: 300.0  # N/m, simulated hand impedance
+sim_hand_damping: 5.0      # N s/m

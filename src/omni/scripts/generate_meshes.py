@@ -1,0 +1,42 @@
+#!/usr/bin/env python3
+"""Write the prism and guide STL files (work-area frame, m) from config/scene.yaml.
+
+rosrun omni generate_meshes.py [--config scene.yaml] [--out meshes/] [--hole-depth 0.012]
+"""
+
+import argparse
+import sys
+from pathlib import Path
+
+import yaml
+
+from omni.mesh import MeshError, write_stl
+from omni.mesh_generator import meshes_from_config
+
+PACKAGE = Path(__file__).resolve().parents[1]
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--config", default=PACKAGE / "config" / "scene.yaml", type=Path)
+    parser.add_argument("--out", default=PACKAGE / "meshes", type=Path)
+    parser.add_argument("--hole-depth", type=float, help="override prism.hole_depth [m]")
+    args = parser.parse_args(argv)
+    config = yaml.safe_load(args.config.read_text())
+    if args.hole_depth is not None:
+        config["prism"]["hole_depth"] = args.hole_depth
+    try:
+        meshes = meshes_from_config(config)
+        args.out.mkdir(parents=True, exist_ok=True)
+        for mesh in meshes:
+            mesh.check_watertight()
+            write_stl(args.out / f"{mesh.name}.stl", mesh)
+            print(f"{args.out / mesh.name}.stl: {len(mesh.faces)} triangles")
+    except MeshError as exc:
+        print(f"generate_meshes: {exc}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

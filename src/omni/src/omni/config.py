@@ -1,0 +1,103 @@
+"""omni_node's parameters: one dataclass, validated at start-up (SI units).
+
+The node reads its private namespace (loaded from config/omni_params.yaml by the launch file)
+into :class:`OmniConfig`; unknown keys are an error, so a misspelt key cannot be ignored.
+"""
+
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+
+import numpy as np
+
+DEVICES = ("sim", "forcedimension")
+
+
+class ConfigError(ValueError):
+    """A parameter is missing, unknown or outside its allowed range."""
+
+
+@dataclass
+class OmniConfig:
+    device: str = "sim"
+    haptic_feedback: bool = True
+    loop_rate: float = 1000.0  # Hz
+    spin_time: float = 0.0003  # s busy-waited before each deadline
+    pose_decimation: int = 1  # /HapticDev/pose every N haptic steps
+    force_decimation: int = 10  # /HapticDev/force every N haptic steps
+    state_rate: float = 20.0  # Hz, /HapticDev/state
+    marker_rate: float = 30.0  # Hz, rviz markers and the handle tf
+    center_line: list = field(default_factory=lambda: [0.95, -0.31, 0.0])  # iiwa_link_0
+    scaling_factor: float = 0.8
+    ws_center: list = field(default_factory=lambda: [0.655, -0.226, 0.0889])  # m, iiwa_link_0
+    home_offset: float = 0.015  # m, tool tip above ws_center at the home pose (Appendix B)
+    prism_mesh: str = "meshes/prism.stl"  # work-area frame, m; relative to the omni package
+    guide_mesh: str = "meshes/guide.stl"
+    prism_stiffness: float = 60000.0  # N/m, thesis: 15 x the device maximum (clamped)
+    guide_stiffness: float = 4000.0  # N/m
+    viscosity: float = 5.0  # N s/m inside the viscous sphere
+    viscous_radius: float = 0.1  # m, centred on the handle origin (fills the workspace)
+    homing_stiffness: float = 500.0  # N/m (thesis 6.2.3)
+    homing_damping: float = 80.0  # N s/m (thesis 6.2.3; clamped to the device's 30)
+    grid_cell: float = 0.004  # m, broad-phase cell in sigma7_base
+    sim_mass: float = 0.3  # kg
+    sim_friction: float = 1.0  # N s/m
+    sim_hand_stiffness: float = 300.0  # N/m
+    sim_hand_damping: float = 5.0  # N s/m
+
+    @classmethod
+    def from_dict(cls, params, package_dir=None):
+        """Validated config from a parameter dict (e.g. rospy.get_param('~'))."""
+        names = {f.name for f in fields(cls)}
+        unknown = sorted(set(params) - names)
+        if unknown:
+            raise ConfigError(f"unknown omni parameters {unknown}; allowed: {sorted(names)}")
+        cfg = cls(**params)
+        cfg._validate(package_dir)
+        return cfg
+
+    def _validate(self, package_dir):
+        def need(name, ok, allowed):
+            if not ok:
+                raise ConfigError(f"~{name} = {getattr(self, name)!r}: allowed {allowed}")
+
+        need("device", self.device in DEVICES, " | ".join(DEVICES))
+        need("loop_rate", 100.0 <= self.loop_rate <= 5000.0, "[100, 5000] Hz")
+        need("spin_time", 0.0 <= self.spin_time <= 0.002, "[0, 0.002] s")
+        for name in ("pose_decimation", "force_decimation"):
+            need(name, int(getattr(self, name)) >= 1, "an integer >= 1")
+        for name in ("state_rate", "marker_rate"):
+            need(name, 0.5 <= getattr(self, name) <= 200.0, "[0.5, 200] Hz")
+        for name in ("center_line", "ws_center"):
+            v = np.asarray(getattr(self, name), dtype=float)
+            need(name, v.shape == (3,) and np.all(np.isfinite(v)), "a list of 3 finite numbers")
+        need("scaling_factor", 0.0 < self.scaling_factor <= 10.0, "(0, 10]")
+        need("home_offset", 0.0 <= self.home_offset <= 0.1, "[0, 0.1] m")
+        for name in (
+            "prism_stiffness",
+            "guide_stiffness",
+            "viscosity",
+            "homing_stiffness",
+            "homing_damping",
+            "sim_friction",
+            "sim_hand_stiffness",
+            "sim_hand_damping",
+        ):
+            need(name, np.isfinite(getattr(self, name)) and getattr(self, name) >= 0.0, ">= 0")
+        need("viscous_radius", 0.0 < self.viscous_radius <= 1.0, "(0, 1] m")
+        need("grid_cell", 0.0005 <= self.grid_cell <= 0.05, "[0.0005, 0.05] m")
+        need("sim_mass", 0.01 <= self.sim_mass <= 10.0, "[0.01, 10] kg")
+        for name in ("prism_mesh", "guide_mesh"):
+            path = self.mesh_path(name, package_dir)
+            need(name, path.is_file(), f"an existing STL file (looked for {path})")
+
+    def mesh_path(self, name, package_dir=None):
+        """Absolute path of ``prism_mesh`` / ``guide_mesh`` (relative paths: the package)."""
+        path = Path(getattr(self, name))
+        if not path.is_absolute() and package_dir is not None:
+            path = Path(package_dir) / path
+        return path
+
+    @property
+    def anchor(self):
+        """Tool tip at the home pose (m, iiwa_link_0): ws_center + home_offset up."""
+        return np.asarray(self.ws_center, dtype=float) + np.array([0.0, 0.0, self.home_offset])

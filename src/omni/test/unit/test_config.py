@@ -1,0 +1,49 @@
+"""Parameters and scene config: every YAML key is read, bad values name themselves."""
+
+from dataclasses import fields
+from pathlib import Path
+
+import pytest
+import yaml
+
+from omni.config import ConfigError, OmniConfig
+from omni.mesh import read_stl
+from omni.mesh_generator import meshes_from_config
+
+PACKAGE = Path(__file__).resolve().parents[2]
+
+
+def test_every_yaml_key_is_a_parameter_and_every_parameter_is_in_the_yaml():
+    params = yaml.safe_load((PACKAGE / "config" / "omni_params.yaml").read_text())
+    assert set(params) == {f.name for f in fields(OmniConfig)}
+    cfg = OmniConfig.from_dict(params, PACKAGE)
+    for key, value in params.items():
+        assert getattr(cfg, key) == value
+
+
+def test_unknown_and_bad_parameters_are_named():
+    with pytest.raises(ConfigError, match="unknown omni parameters \\['stifness'\\]"):
+        OmniConfig.from_dict({"stifness": 1.0}, PACKAGE)
+    with pytest.raises(ConfigError, match="~device = 'phantom'"):
+        OmniConfig.from_dict({"device": "phantom"}, PACKAGE)
+    with pytest.raises(ConfigError, match="~ws_center"):
+        OmniConfig.from_dict({"ws_center": [0.6, 0.0]}, PACKAGE)
+    with pytest.raises(ConfigError, match="~prism_mesh"):
+        OmniConfig.from_dict({"prism_mesh": "meshes/missing.stl"}, PACKAGE)
+
+
+def test_committed_meshes_are_the_generated_ones_and_watertight():
+    """meshes/*.stl must be what generate_meshes.py makes from config/scene.yaml."""
+    config = yaml.safe_load((PACKAGE / "config" / "scene.yaml").read_text())
+    for generated in meshes_from_config(config):
+        committed = read_stl(PACKAGE / "meshes" / f"{generated.name}.stl")
+        committed.check_watertight()
+        assert len(committed.faces) == len(generated.faces)
+        assert committed.volume() == pytest.approx(generated.volume(), rel=1e-5)
+
+
+def test_scene_config_keys_are_all_required():
+    config = yaml.safe_load((PACKAGE / "config" / "scene.yaml").read_text())
+    del config["guide"]["neck"]
+    with pytest.raises(ValueError, match="guide"):
+        meshes_from_config(config)
