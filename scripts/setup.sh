@@ -28,7 +28,7 @@ APT_PACKAGES=(
   python3-rosbag rospack-tools rosbash
   # messages
   ros-std-msgs ros-std-srvs ros-geometry-msgs ros-sensor-msgs ros-visualization-msgs
-  ros-tf2-msgs
+  ros-tf2-msgs python3-std-srvs python3-visualization-msgs  # Python bindings (omni_node)
   # transforms, kinematics, robot model
   python3-tf2-ros python3-tf2-geometry-msgs tf2-tools python3-pykdl liborocos-kdl-dev
   liburdfdom-dev liburdfdom-tools libeigen3-dev ros-robot-state-publisher

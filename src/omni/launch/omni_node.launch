@@ -1,0 +1,11 @@
+<launch>
+  <!-- omni_node.py: haptic loop, virtual scene, state machine (thesis 6.2). -->
+  <arg name="device" default="sim" doc="haptic device: sim (simulated Sigma.7) | forcedimension (Force Dimension SDK, forcedimension-core)"/>
+  <arg name="haptic_feedback" default="true" doc="prism and guide forces at start (viscosity always on); /omni/set_feedback switches them"/>
+  <arg name="params" default="$(find omni)/config/omni_params.yaml" doc="parameter file (SI units)"/>
+  <node pkg="omni" type="omni_node.py" name="omni_node" output="screen" required="true">
+    <rosparam command="load" file="$(arg params)"/>
+    <param name="device" value="$(arg device)"/>
+    <param name="haptic_feedback" value="$(arg haptic_feedback)"/>
+  </node>
+</launch>

@@ -1,0 +1,131 @@
+"""numpy <-> ROS messages for omni_node (the one omni module that imports message types).
+
+Frames: poses, forces and the proxy are in ``sigma7_base``; rviz markers are in
+``chai3d_world``, related by Appendix A's T_CHAI3D^HAPTIC = diag(1, -1, -1) (a half turn about
+x, its own inverse), so a marker point is ``T_CHAI3D_HAPTIC @ p_sigma7``.
+"""
+
+import numpy as np
+from geometry_msgs.msg import Point, TransformStamped
+from std_msgs.msg import ColorRGBA
+from visualization_msgs.msg import Marker
+
+T_CHAI3D_HAPTIC = np.diag([1.0, -1.0, -1.0])
+#: The same rotation as a quaternion (x, y, z, w): half turn about x.
+Q_CHAI3D_HAPTIC = (1.0, 0.0, 0.0, 0.0)
+
+
+def rotation_to_quaternion(R):
+    """Quaternion (x, y, z, w) of a rotation matrix (3, 3)."""
+    R = np.asarray(R, dtype=float)
+    w = np.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2])) / 2.0
+    x = np.copysign(np.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])) / 2.0, R[2, 1] - R[1, 2])
+    y = np.copysign(np.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])) / 2.0, R[0, 2] - R[2, 0])
+    z = np.copysign(np.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])) / 2.0, R[1, 0] - R[0, 1])
+    return x, y, z, w
+
+
+def quaternion_to_rotation(x, y, z, w):
+    """Rotation matrix (3, 3) of a unit quaternion."""
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def fill_pose(msg, stamp, position, rotation):
+    """Write a PoseStamped in place (pre-built message, no allocation of a new one)."""
+    msg.header.stamp = stamp
+    p, q = msg.pose.position, msg.pose.orientation
+    p.x, p.y, p.z = (float(v) for v in position)
+    q.x, q.y, q.z, q.w = rotation_to_quaternion(rotation)
+
+
+def fill_wrench(msg, stamp, force):
+    msg.header.stamp = stamp
+    f = msg.wrench.force
+    f.x, f.y, f.z = (float(v) for v in force)
+
+
+def hand_from_pose(msg):
+    """(position (3,), rotation (3, 3) or None) from a /HapticDev/sim_hand PoseStamped.
+
+    An all-zero quaternion means "release the handle" and returns (None, None)."""
+    q = msg.pose.orientation
+    if q.x == q.y == q.z == q.w == 0.0:
+        return None, None
+    p = msg.pose.position
+    n = np.sqrt(q.x**2 + q.y**2 + q.z**2 + q.w**2)
+    return np.array([p.x, p.y, p.z]), quaternion_to_rotation(q.x / n, q.y / n, q.z / n, q.w / n)
+
+
+def static_transform(stamp, parent, child, translation, quaternion):
+    t = TransformStamped()
+    t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, parent, child
+    t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = translation
+    r = t.transform.rotation
+    r.x, r.y, r.z, r.w = quaternion
+    return t
+
+
+def _marker(ns, marker_id, kind, rgba, frame="chai3d_world"):
+    m = Marker()
+    m.header.frame_id = frame
+    m.ns, m.id, m.type, m.action = ns, marker_id, kind, Marker.ADD
+    m.color = ColorRGBA(*rgba)
+    m.pose.orientation.w = 1.0
+    m.scale.x = m.scale.y = m.scale.z = 1.0
+    return m
+
+
+def mesh_marker(ns, marker_id, triangles_sigma7, rgba):
+    """TRIANGLE_LIST marker of triangles (M, 3, 3) given in sigma7_base, drawn in chai3d_world."""
+    m = _marker(ns, marker_id, Marker.TRIANGLE_LIST, rgba)
+    pts = np.asarray(triangles_sigma7).reshape(-1, 3) @ T_CHAI3D_HAPTIC.T
+    m.points = [Point(*p) for p in pts]
+    return m
+
+
+def sphere_marker(ns, marker_id, centre_sigma7, diameter, rgba):
+    m = _marker(ns, marker_id, Marker.SPHERE, rgba)
+    m.scale.x = m.scale.y = m.scale.z = float(diameter)
+    set_position(m, centre_sigma7)
+    return m
+
+
+def set_position(marker, p_sigma7):
+    x, y, z = T_CHAI3D_HAPTIC @ np.asarray(p_sigma7, dtype=float)
+    marker.pose.position.x, marker.pose.position.y, marker.pose.position.z = x, y, z
+
+
+def drill_marker(ns, marker_id, length, diameter, rgba):
+    """CYLINDER along the burr axis (sigma7 x = robot down), placed with ``place_drill``."""
+    m = _marker(ns, marker_id, Marker.CYLINDER, rgba)
+    m.scale.x = m.scale.y = float(diameter)
+    m.scale.z = float(length)
+    s = np.sqrt(0.5)
+    m.pose.orientation.x, m.pose.orientation.y = 0.0, s  # cylinder z -> chai3d x
+    m.pose.orientation.z, m.pose.orientation.w = 0.0, s
+    return m
+
+
+def place_drill(marker, tip_sigma7, up_sigma7):
+    """Drill body extends from the tip along the scene's up direction (3,) in sigma7_base."""
+    set_position(marker, np.asarray(tip_sigma7) + 0.5 * marker.scale.z * np.asarray(up_sigma7))
+
+
+def arrow_marker(ns, marker_id, rgba):
+    m = _marker(ns, marker_id, Marker.ARROW, rgba)
+    m.scale.x, m.scale.y, m.scale.z = 0.002, 0.004, 0.006  # shaft, head diameter, head length
+    m.points = [Point(), Point()]
+    return m
+
+
+def place_arrow(marker, start_sigma7, vector_sigma7):
+    a = T_CHAI3D_HAPTIC @ np.asarray(start_sigma7, dtype=float)
+    b = a + T_CHAI3D_HAPTIC @ np.asarray(vector_sigma7, dtype=float)
+    marker.points[0].x, marker.points[0].y, marker.points[0].z = a
+    marker.points[1].x, marker.points[1].y, marker.points[1].z = b

@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""rostest: omni_node.py with the simulated Sigma.7 (thesis 6.2 functional requirements)."""
+
+import threading
+import time
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+from geometry_msgs.msg import PoseStamped, WrenchStamped
+from std_msgs.msg import Bool, Int32
+from std_srvs.srv import SetBool
+
+from kuka.mapping import HapticToToolMapping
+from omni.scene import work_area_to_haptic
+from teleop_msgs.msg import HapticState
+
+TIMEOUT = 60.0  # s, generous: the machine is shared and has 2 cores
+
+
+class OmniNodeTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_omni_node")
+        cls.lock = threading.Lock()
+        cls.poses = 0
+        cls.state = None
+        cls.force = None
+        rospy.Subscriber(
+            "/HapticDev/pose", PoseStamped, cls._on_pose, queue_size=5000, tcp_nodelay=True
+        )
+        rospy.Subscriber("/HapticDev/state", HapticState, cls._on_state, queue_size=5)
+        rospy.Subscriber("/HapticDev/force", WrenchStamped, cls._on_force, queue_size=5)
+        cls.at_home = rospy.Publisher("/kuka/at_home", Bool, queue_size=1, latch=True)
+        cls.buttons = rospy.Publisher("/HapticDev/sim_buttons", Int32, queue_size=1, latch=True)
+        cls.hand = rospy.Publisher("/HapticDev/sim_hand", PoseStamped, queue_size=1, latch=True)
+        rospy.wait_for_service("/omni/set_feedback", TIMEOUT)
+        cls.set_feedback = rospy.ServiceProxy("/omni/set_feedback", SetBool)
+
+    @classmethod
+    def _on_pose(cls, _msg):
+        with cls.lock:
+            cls.poses += 1
+
+    @classmethod
+    def _on_state(cls, msg):
+        cls.state = msg
+
+    @classmethod
+    def _on_force(cls, msg):
+        f = msg.wrench.force
+        cls.force = np.array([f.x, f.y, f.z])
+
+    def wait_for(self, condition, what):
+        deadline = time.monotonic() + TIMEOUT
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            if condition():
+                return
+            rospy.sleep(0.05)
+        self.fail(f"timed out waiting for {what}")
+
+    def test_1_pose_rate_is_at_least_500_hz_over_5_s(self):
+        self.wait_for(lambda: self.poses > 100, "the first poses")
+        with self.lock:
+            start_count, start = self.poses, time.monotonic()
+        time.sleep(5.0)
+        with self.lock:
+            count, elapsed = self.poses - start_count, time.monotonic() - start
+        rate = count / elapsed
+        self.assertGreaterEqual(rate, 500.0, f"/HapticDev/pose at {rate:.0f} Hz")
+
+    def test_2_homing_then_main_loop_on_button_press_after_the_robot_is_home(self):
+        self.wait_for(lambda: self.state is not None, "/HapticDev/state")
+        self.assertEqual(self.state.state_name, "HOMING")
+        self.buttons.publish(Int32(1))  # pressed before the robot is home: must not start
+        rospy.sleep(0.5)
+        self.assertEqual(self.state.state_name, "HOMING")
+        self.buttons.publish(Int32(0))
+        self.at_home.publish(Bool(True))
+        self.wait_for(lambda: self.state.robot_home, "robot_home in /HapticDev/state")
+        self.assertEqual(self.state.state_name, "HOMING")
+        self.buttons.publish(Int32(1))
+        self.wait_for(lambda: self.state.state_name == "MAIN_LOOP", "MAIN_LOOP")
+        self.buttons.publish(Int32(0))
+
+    def test_3_feedback_off_removes_the_guide_force(self):
+        self.wait_for(
+            lambda: self.state is not None and self.state.state_name == "MAIN_LOOP",
+            "MAIN_LOOP (test 2)",
+        )
+        p = rospy.get_param("/omni_node")
+        ws = np.asarray(p["ws_center"], dtype=float)
+        mapping = HapticToToolMapping(
+            p["center_line"], ws + np.array([0, 0, p["home_offset"]]), p["scaling_factor"]
+        )
+        A, b = work_area_to_haptic(mapping, ws, p["center_line"])
+        up = A[:, 2] / np.linalg.norm(A[:, 2])
+        # the hand reaches 5 mm into the guide from below, 10 mm off the hole axis
+        target = A @ np.array([0.010, 0.0, 0.025]) + b
+        msg = PoseStamped()
+        msg.header.frame_id = "sigma7_base"
+        msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = target
+        msg.pose.orientation.w = 1.0
+        self.hand.publish(msg)
+        self.wait_for(
+            lambda: self.force is not None and self.force @ -up > 1.0,
+            "the guide pushing the tool down (> 1 N)",
+        )
+        self.assertTrue(self.set_feedback(False).success)
+        self.wait_for(
+            lambda: np.linalg.norm(self.force) < 0.2 and not self.state.feedback_enabled,
+            "no guide force with feedback off (< 0.2 N: viscosity of a settled handle)",
+        )
+        self.assertTrue(self.set_feedback(True).success)
+        self.wait_for(lambda: self.state.feedback_enabled, "feedback back on")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("omni", "omni_node_sim", OmniNodeTest)
