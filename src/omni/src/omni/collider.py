@@ -38,24 +38,25 @@ class UniformGrid:
 
     def candidates(self, start, end):
         """Indices of triangles that may touch the segment start-end (each (3,), m)."""
-        lo = np.floor((np.minimum(start, end) - self.origin) / self.cell_size).astype(int)
-        hi = np.floor((np.maximum(start, end) - self.origin) / self.cell_size).astype(int)
-        lo = np.maximum(lo, 0)
-        hi = np.minimum(hi, self.shape - 1)
-        if np.any(lo > hi):
+        lo = ((np.minimum(start, end) - self.origin) // self.cell_size).astype(int)
+        hi = ((np.maximum(start, end) - self.origin) // self.cell_size).astype(int)
+        i0, j0, k0 = (max(v, 0) for v in lo.tolist())
+        i1, j1, k1 = (min(v, n - 1) for v, n in zip(hi.tolist(), self.shape.tolist(), strict=True))
+        if i0 > i1 or j0 > j1 or k0 > k1:
             return self._empty
-        if np.array_equal(lo, hi):
-            return self.cells.get((lo[0], lo[1], lo[2]), self._empty)
+        if i0 == i1 and j0 == j1 and k0 == k1:  # the usual case: a short step in one cell
+            return self.cells.get((i0, j0, k0), self._empty)
         found = [
             self.cells[key]
-            for i in range(lo[0], hi[0] + 1)
-            for j in range(lo[1], hi[1] + 1)
-            for m in range(lo[2], hi[2] + 1)
-            if (key := (i, j, m)) in self.cells
+            for i in range(i0, i1 + 1)
+            for j in range(j0, j1 + 1)
+            for k in range(k0, k1 + 1)
+            if (key := (i, j, k)) in self.cells
         ]
         if not found:
             return self._empty
-        return np.unique(np.concatenate(found))
+        # duplicates are harmless: the same triangle gives the same crossing
+        return found[0] if len(found) == 1 else np.concatenate(found)
 
 
 class TriangleCollider:
@@ -96,7 +97,7 @@ class TriangleCollider:
         if not crossing.any():
             return None
         idx, s0, s1 = idx[crossing], s0[crossing], s1[crossing]
-        t = np.clip(s0 / (s0 - s1), 0.0, 1.0)
+        t = np.minimum(np.maximum(s0 / (s0 - s1), 0.0), 1.0)
         points = start + t[:, None] * (end - start)
         inside = np.einsum("kij,kj->ki", self.edge_normals[idx], points) - self.edge_offsets[idx]
         ok = np.all(inside >= -EDGE_TOLERANCE, axis=1)
