@@ -82,6 +82,16 @@ class TriangleCollider:
         self.object_ids = np.asarray(object_ids, dtype=np.int64)
         self.grid = UniformGrid(t, cell_size) if use_grid else None
         self._all = np.arange(len(t))
+        cells = self.grid.cells.values() if self.grid is not None else [self._all]
+        self._cell_planes = {id(a): (a, self.normals[a], self.offsets[a]) for a in cells}
+
+    def _planes(self, idx):
+        """(indices, normals (k, 3), offsets (k,)) of candidate triangles; precomputed for each
+        grid cell so the usual single-cell query gathers nothing."""
+        cached = self._cell_planes.get(id(idx))
+        if cached is not None and cached[0] is idx:
+            return cached
+        return idx, self.normals[idx], self.offsets[idx]
 
     def first_hit(self, start, end, skip=()):
         """(t, index) of the first front-side crossing of start + t (end - start), t in [0, 1],
@@ -89,21 +99,19 @@ class TriangleCollider:
         idx = self.grid.candidates(start, end) if self.grid is not None else self._all
         if len(idx) == 0:
             return None
-        n = self.normals[idx]
-        d = self.offsets[idx]
+        idx, n, d = self._planes(idx)
         s0 = n @ start - d
         s1 = n @ end - d
-        crossing = (s0 >= -PLANE_TOLERANCE) & (s1 < -PLANE_TOLERANCE)
-        if not crossing.any():
+        crossing = np.flatnonzero((s0 >= -PLANE_TOLERANCE) & (s1 < -PLANE_TOLERANCE))
+        if len(crossing) == 0:
             return None
-        idx, s0, s1 = idx[crossing], s0[crossing], s1[crossing]
+        hits, s0, s1 = idx[crossing], s0[crossing], s1[crossing]
         t = np.minimum(np.maximum(s0 / (s0 - s1), 0.0), 1.0)
         points = start + t[:, None] * (end - start)
-        inside = np.einsum("kij,kj->ki", self.edge_normals[idx], points) - self.edge_offsets[idx]
-        ok = np.all(inside >= -EDGE_TOLERANCE, axis=1)
-        if len(skip):
-            ok &= ~np.isin(idx, skip)
-        if not ok.any():
-            return None
-        best = np.argmin(np.where(ok, t, np.inf))
-        return float(t[best]), int(idx[best])
+        inside = np.einsum("kij,kj->ki", self.edge_normals[hits], points)
+        margin = (inside - self.edge_offsets[hits]).min(axis=1)
+        best, best_t = -1, 2.0
+        for k in range(len(hits)):
+            if margin[k] >= -EDGE_TOLERANCE and t[k] < best_t and int(hits[k]) not in skip:
+                best, best_t = int(hits[k]), float(t[k])
+        return None if best < 0 else (best_t, best)

@@ -5,9 +5,15 @@ controller, send it, hand the sample to ``on_step`` (the node publishes from the
 pre-built messages), then wait for the next period. Pacing: sleep until ``spin`` seconds before
 the deadline (releasing the GIL for the other threads), then busy-wait on time.perf_counter.
 Deadlines advance by whole periods, so the mean rate stays at ``rate`` even when a step is late.
+
+Python threads share the GIL: a thread waking from sleep waits until the running thread yields
+it, by default up to 5 ms (sys.getswitchinterval). ``start`` lowers the interval to
+``switch_interval`` (process-wide) so that the haptic thread gets the GIL back within a fraction
+of its period while rospy's threads serialise and send messages.
 """
 
 import contextlib
+import sys
 import threading
 import time
 from collections import deque
@@ -64,7 +70,9 @@ class HapticSample:
 class HapticLoop:
     """Runs ``controller.step`` against ``device`` at ``rate`` [Hz] in a daemon thread."""
 
-    def __init__(self, device, controller, rate=1000.0, spin=0.0003, on_step=None):
+    def __init__(
+        self, device, controller, rate=1000.0, spin=0.0003, on_step=None, switch_interval=0.0002
+    ):
         if not 100.0 <= rate <= 5000.0:
             raise ValueError(f"haptic rate = {rate}: allowed range [100, 5000] Hz")
         self.device = device
@@ -72,6 +80,7 @@ class HapticLoop:
         self.period = 1.0 / rate
         self.spin = float(spin)
         self.on_step = on_step
+        self.switch_interval = float(switch_interval)
         self.stats = LoopStatistics(self.period)
         self.error = None
         self.sample = None
@@ -79,6 +88,7 @@ class HapticLoop:
         self._thread = threading.Thread(target=self._run, name="haptic_loop", daemon=True)
 
     def start(self):
+        sys.setswitchinterval(self.switch_interval)
         self._thread.start()
 
     def stop(self, timeout=1.0):

@@ -1,0 +1,215 @@
+#!/usr/bin/env python3
+"""Haptic benchmarks (issue 4): the cost of one render step (grid vs all triangles) and the
+1 kHz haptic loop with the full scene while publishing to ROS.
+
+    scripts/env.sh python bench/bench_haptic.py [--duration 60] [--out docs/bench/haptic.md]
+
+The loop part starts its own rosmaster on a free port and a `rostopic hz` subscriber in another
+process, so /HapticDev/pose (1 kHz) and /HapticDev/force (100 Hz) are really serialised and sent.
+Targets: render step <= 200 us; loop mean rate >= 1000 Hz, p99 period <= 1.5 ms, worst <= 5 ms.
+"""
+
+import argparse
+import os
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "src" / "omni" / "test" / "unit"))
+
+from conftest import Scene  # noqa: E402  (the thesis scene of the unit tests)
+
+from omni.haptic_loop import HapticLoop, LoopStatistics  # noqa: E402
+from omni.mesh_generator import funnel_guide, prism_with_hole  # noqa: E402
+from omni.scene import build_scene  # noqa: E402
+from omni.sim_device import SimulatedSigma7  # noqa: E402
+
+
+def trajectory(world, n=6000):
+    """Device positions (sigma7_base) [m]: free space, funnel contact, prism contact, hole."""
+    s = np.linspace(0.0, 1.0, n // 3)
+    free = [world.h([0.03 * np.cos(6 * a), 0.03 * np.sin(6 * a), 0.05]) for a in s]
+    funnel = [
+        world.h([0.03 * (1 - a) * np.cos(9 * a), 0.03 * (1 - a) * np.sin(9 * a), 0.045 - 0.05 * a])
+        for a in s
+    ]
+    prism = [world.h([0.04 * np.cos(5 * a), 0.04 * np.sin(5 * a), -0.0015]) for a in s]
+    return free + funnel + prism
+
+
+def time_render(world, points):
+    """Per-step render cost [us] along ``points`` (after a warm-up)."""
+    r = world.scene.renderer
+    r.reset(points[0])
+    for p in points[:200]:
+        r.render(p)
+    r.reset(points[0])
+    costs = np.empty(len(points))
+    for i, p in enumerate(points):
+        t0 = time.perf_counter()
+        world.scene.force(p, np.zeros(3))
+        costs[i] = time.perf_counter() - t0
+    return costs * 1e6
+
+
+class Refined(Scene):
+    """The same scene with finer meshes (more triangles), as a replaced STL would be."""
+
+    def __init__(self, use_grid=True):
+        super().__init__(use_grid)
+        self.prism = prism_with_hole((0.12, 0.12, 0.04), 0.005, 0.01, segments=256)
+        self.guide = funnel_guide(0.02, 0.005, 0.06, 0.025, 0.003, segments=1024)
+        self.scene = build_scene(
+            self.prism,
+            self.guide,
+            self.mapping,
+            self.scene_ws,
+            self.scene_cl,
+            [4000.0] * 2,
+            5.0,
+            0.1,
+            12.0,
+            use_grid=use_grid,
+        )
+
+
+def render_section():
+    from conftest import CENTER_LINE, WS_CENTER
+
+    Refined.scene_ws, Refined.scene_cl = WS_CENTER, CENTER_LINE
+    rows = []
+    for label, cls in (("thesis scene", Scene), ("refined meshes", Refined)):
+        grid, naive = cls(use_grid=True), cls(use_grid=False)
+        pts = trajectory(grid)
+        g, a = time_render(grid, pts), time_render(naive, pts)
+        rows.append((label, len(grid.scene.collider.triangles), g, a))
+    return rows
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("localhost", 0))
+        return s.getsockname()[1]
+
+
+def loop_section(duration):
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI=f"http://localhost:{port}")
+    os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
+    master = subprocess.Popen(
+        ["rosmaster", "--core", "-p", str(port)],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    hz = None
+    try:
+        time.sleep(2.0)
+        import rospy
+        from geometry_msgs.msg import PoseStamped, WrenchStamped
+
+        from omni import conversions as cv
+        from omni.controller import HapticController
+        from omni.device import SIGMA7
+
+        rospy.init_node("bench_haptic", disable_signals=True)
+        pub_pose = rospy.Publisher("/HapticDev/pose", PoseStamped, queue_size=50)
+        pub_force = rospy.Publisher("/HapticDev/force", WrenchStamped, queue_size=10)
+        hz = subprocess.Popen(
+            ["rostopic", "hz", "/HapticDev/pose"],
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+        world = Scene()
+        device = SimulatedSigma7()
+        device.open()
+        controller = HapticController(world.scene, SIGMA7)
+        controller.machine.state = 1  # MAIN_LOOP: the full scene is rendered
+        pose, wrench = PoseStamped(), WrenchStamped()
+        count = [0]
+
+        def on_step(s):
+            count[0] += 1
+            stamp = rospy.Time.from_sec(s.stamp)
+            cv.fill_pose(pose, stamp, s.position, s.rotation)
+            pub_pose.publish(pose)
+            if count[0] % 10 == 0:
+                cv.fill_wrench(wrench, stamp, s.force)
+                pub_force.publish(wrench)
+
+        loop = HapticLoop(device, controller, 1000.0, 0.0003, on_step=on_step)
+        loop.stats = LoopStatistics(loop.period, window=int(duration * 1100) + 100)
+        time.sleep(2.0)  # subscriber connects
+        world.scene.reset(device.get_position())
+        loop.start()
+        t0 = time.perf_counter()
+        while (t := time.perf_counter() - t0) < duration:  # the hand sweeps the scene
+            a = 2 * np.pi * t / 6.0
+            device.set_hand_position(
+                world.h([0.03 * np.cos(a), 0.03 * np.sin(a), 0.01 + 0.03 * np.sin(a / 3)])
+            )
+            time.sleep(0.01)
+        loop.stop()
+        periods = np.array(loop.stats.periods)
+        rospy.signal_shutdown("bench done")
+        return periods, loop.stats.overruns
+    finally:
+        for p in (hz, master):
+            if p is not None:
+                p.terminate()
+                p.wait(5)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=60.0, help="loop run length [s]")
+    parser.add_argument("--out", type=Path, default=ROOT / "docs" / "bench" / "haptic.md")
+    args = parser.parse_args()
+    rows = render_section()
+    periods, overruns = loop_section(args.duration)
+    load = os.getloadavg()
+    lines = [
+        "## Haptic rendering and loop (bench/bench_haptic.py)",
+        "",
+        f"Provisional (shared machine, {os.cpu_count()} cores, load average "
+        f"{load[0]:.2f} / {load[1]:.2f} at the end), `--duration {args.duration:g}`.",
+        "",
+        "One render step (proxy + viscosity) along 6000 device positions: free space, descent",
+        "in the funnel, sliding on the prism. Target <= 200 us.",
+        "",
+        "| scene | triangles | grid mean / p99 [us] | all triangles mean / p99 [us] | ratio |",
+        "|---|---|---|---|---|",
+    ]
+    for label, n, g, a in rows:
+        lines.append(
+            f"| {label} | {n} | {g.mean():.0f} / {np.percentile(g, 99):.0f} | "
+            f"{a.mean():.0f} / {np.percentile(a, 99):.0f} | "
+            f"{a.mean() / g.mean():.2f} |"
+        )
+    rate = 1.0 / periods.mean()
+    lines += [
+        "",
+        f"Haptic loop, simulated Sigma.7 and the full scene, publishing /HapticDev/pose at 1 kHz "
+        f"and /HapticDev/force at 100 Hz to a `rostopic hz` subscriber, {len(periods)} periods:",
+        "",
+        "| mean rate [Hz] | p50 [ms] | p99 [ms] | worst [ms] | periods > 2 ms | targets |",
+        "|---|---|---|---|---|---|",
+        f"| {rate:.1f} | {np.percentile(periods, 50) * 1e3:.3f} | "
+        f"{np.percentile(periods, 99) * 1e3:.3f} | {periods.max() * 1e3:.3f} | {overruns} | "
+        ">= 1000 Hz, p99 <= 1.5 ms, worst <= 5 ms |",
+        "",
+    ]
+    text = "\n".join(lines)
+    print(text)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(text)
+
+
+if __name__ == "__main__":
+    main()
