@@ -10,6 +10,7 @@ Targets: render step <= 200 us; loop mean rate >= 1000 Hz, p99 period <= 1.5 ms,
 """
 
 import argparse
+import contextlib
 import os
 import socket
 import subprocess
@@ -91,13 +92,42 @@ def render_section():
     return rows
 
 
+def pacing_baseline(seconds, priority):
+    """Periods [s] of the same pacing with no work: what the machine itself allows."""
+    import threading
+
+    periods = []
+
+    def run():
+        if priority > 0:
+            with contextlib.suppress(OSError):  # refused: normal priority, as the loop does
+                os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+        clock, deadline, last = time.perf_counter, time.perf_counter() + 0.001, None
+        while len(periods) < seconds * 1000:
+            now = clock()
+            if last is not None:
+                periods.append(now - last)
+            last = now
+            remaining = deadline - clock()
+            if remaining > 0.0003:
+                time.sleep(remaining - 0.0003)
+            while clock() < deadline:
+                pass
+            deadline += 0.001
+
+    thread = threading.Thread(target=run)
+    thread.start()
+    thread.join()
+    return np.array(periods)
+
+
 def free_port():
     with socket.socket() as s:
         s.bind(("localhost", 0))
         return s.getsockname()[1]
 
 
-def loop_section(duration):
+def loop_section(duration, priority):
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI=f"http://localhost:{port}")
     os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
@@ -143,7 +173,7 @@ def loop_section(duration):
                 cv.fill_wrench(wrench, stamp, s.force)
                 pub_force.publish(wrench)
 
-        loop = HapticLoop(device, controller, 1000.0, 0.0003, on_step=on_step)
+        loop = HapticLoop(device, controller, 1000.0, 0.0003, on_step=on_step, priority=priority)
         loop.stats = LoopStatistics(loop.period, window=int(duration * 1100) + 100)
         time.sleep(2.0)  # subscriber connects
         world.scene.reset(device.get_position())
@@ -158,7 +188,7 @@ def loop_section(duration):
         loop.stop()
         periods = np.array(loop.stats.periods)
         rospy.signal_shutdown("bench done")
-        return periods, loop.stats.overruns
+        return periods, loop.stats.overruns, loop.priority_note
     finally:
         for p in (hz, master):
             if p is not None:
@@ -169,16 +199,19 @@ def loop_section(duration):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=60.0, help="loop run length [s]")
+    parser.add_argument("--priority", type=int, default=10, help="SCHED_FIFO priority (0: off)")
     parser.add_argument("--out", type=Path, default=ROOT / "docs" / "bench" / "haptic.md")
     args = parser.parse_args()
     rows = render_section()
-    periods, overruns = loop_section(args.duration)
+    baseline = pacing_baseline(10, args.priority)
+    periods, overruns, priority_note = loop_section(args.duration, args.priority)
     load = os.getloadavg()
     lines = [
         "## Haptic rendering and loop (bench/bench_haptic.py)",
         "",
         f"Provisional (shared machine, {os.cpu_count()} cores, load average "
-        f"{load[0]:.2f} / {load[1]:.2f} at the end), `--duration {args.duration:g}`.",
+        f"{load[0]:.2f} / {load[1]:.2f} at the end), "
+        f"`--duration {args.duration:g} --priority {args.priority}`.",
         "",
         "One render step (proxy + viscosity) along 6000 device positions: free space, descent",
         "in the funnel, sliding on the prism. Target <= 200 us.",
@@ -196,13 +229,17 @@ def main():
     lines += [
         "",
         f"Haptic loop, simulated Sigma.7 and the full scene, publishing /HapticDev/pose at 1 kHz "
-        f"and /HapticDev/force at 100 Hz to a `rostopic hz` subscriber, {len(periods)} periods:",
+        f"and /HapticDev/force at 100 Hz to a `rostopic hz` subscriber, haptic thread at "
+        f"{priority_note}, {len(periods)} periods:",
         "",
         "| mean rate [Hz] | p50 [ms] | p99 [ms] | worst [ms] | periods > 2 ms | targets |",
         "|---|---|---|---|---|---|",
         f"| {rate:.1f} | {np.percentile(periods, 50) * 1e3:.3f} | "
         f"{np.percentile(periods, 99) * 1e3:.3f} | {periods.max() * 1e3:.3f} | {overruns} | "
         ">= 1000 Hz, p99 <= 1.5 ms, worst <= 5 ms |",
+        f"| empty loop, same pacing, 10 s: {1.0 / baseline.mean():.1f} | "
+        f"{np.percentile(baseline, 50) * 1e3:.3f} | {np.percentile(baseline, 99) * 1e3:.3f} | "
+        f"{baseline.max() * 1e3:.3f} | {(baseline > 0.002).sum()} | what the VM itself allows |",
         "",
     ]
     text = "\n".join(lines)

@@ -4,6 +4,7 @@ device: sim                # sim | forcedimension
 haptic_feedback: true      # prism and guide forces (viscosity is always on, as in the thesis)
 loop_rate: 1000.0          # Hz, haptic loop
 spin_time: 0.0003          # s, busy-wait before each deadline (the rest of the period sleeps)
+realtime_priority: 10      # SCHED_FIFO priority of the haptic thread (0: normal; refused -> normal, logged)
 pose_decimation: 1         # publish /HapticDev/pose every N haptic steps (1: 1 kHz)
 force_decimation: 10       # publish /HapticDev/force every N haptic steps
 state_rate: 20.0           # Hz, /HapticDev/state

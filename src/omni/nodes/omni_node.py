@@ -88,10 +88,16 @@ class OmniNode:
         )
         self._build_messages()
         self.loop = HapticLoop(
-            self.device, self.controller, cfg.loop_rate, cfg.spin_time, on_step=self._on_step
+            self.device,
+            self.controller,
+            cfg.loop_rate,
+            cfg.spin_time,
+            on_step=self._on_step,
+            priority=cfg.realtime_priority,
         )
         self._wire()
         self.loop.start()
+        rospy.Timer(rospy.Duration(1.0), self._log_priority, oneshot=True)
 
     def _build_messages(self):
         self.pose_msg = PoseStamped()
@@ -199,6 +205,9 @@ class OmniNode:
         self.pub_markers.publish(MarkerArray(markers=[self.drill, self.proxy, self.arrow]))
         q = cv.rotation_to_quaternion(s.rotation)
         self.tf.sendTransform(cv.static_transform(stamp, BASE, HANDLE, tuple(s.position), q))
+
+    def _log_priority(self, _event):
+        rospy.loginfo("omni: haptic thread at %s", self.loop.priority_note)
 
     def shutdown(self):
         self.loop.stop()

@@ -22,6 +22,7 @@ class OmniConfig:
     haptic_feedback: bool = True
     loop_rate: float = 1000.0  # Hz
     spin_time: float = 0.0003  # s busy-waited before each deadline
+    realtime_priority: int = 10  # SCHED_FIFO priority of the haptic thread, 0: normal
     pose_decimation: int = 1  # /HapticDev/pose every N haptic steps
     force_decimation: int = 10  # /HapticDev/force every N haptic steps
     state_rate: float = 20.0  # Hz, /HapticDev/state
@@ -63,6 +64,7 @@ class OmniConfig:
         need("device", self.device in DEVICES, " | ".join(DEVICES))
         need("loop_rate", 100.0 <= self.loop_rate <= 5000.0, "[100, 5000] Hz")
         need("spin_time", 0.0 <= self.spin_time <= 0.002, "[0, 0.002] s")
+        need("realtime_priority", 0 <= int(self.realtime_priority) <= 99, "an integer in [0, 99]")
         for name in ("pose_decimation", "force_decimation"):
             need(name, int(getattr(self, name)) >= 1, "an integer >= 1")
         for name in ("state_rate", "marker_rate"):

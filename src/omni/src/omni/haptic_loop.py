@@ -9,10 +9,15 @@ Deadlines advance by whole periods, so the mean rate stays at ``rate`` even when
 Python threads share the GIL: a thread waking from sleep waits until the running thread yields
 it, by default up to 5 ms (sys.getswitchinterval). ``start`` lowers the interval to
 ``switch_interval`` (process-wide) so that the haptic thread gets the GIL back within a fraction
-of its period while rospy's threads serialise and send messages.
+of its period while rospy's threads serialise and send messages, and freezes the objects
+that exist at start-up out of the garbage collector's reach. With ``priority`` > 0 the
+thread asks Linux for SCHED_FIFO at that priority (needs root or an rtprio limit); when refused
+it runs at normal priority and ``priority_note`` says why.
 """
 
 import contextlib
+import gc
+import os
 import sys
 import threading
 import time
@@ -71,7 +76,14 @@ class HapticLoop:
     """Runs ``controller.step`` against ``device`` at ``rate`` [Hz] in a daemon thread."""
 
     def __init__(
-        self, device, controller, rate=1000.0, spin=0.0003, on_step=None, switch_interval=0.0002
+        self,
+        device,
+        controller,
+        rate=1000.0,
+        spin=0.0003,
+        on_step=None,
+        switch_interval=0.0002,
+        priority=0,
     ):
         if not 100.0 <= rate <= 5000.0:
             raise ValueError(f"haptic rate = {rate}: allowed range [100, 5000] Hz")
@@ -81,6 +93,8 @@ class HapticLoop:
         self.spin = float(spin)
         self.on_step = on_step
         self.switch_interval = float(switch_interval)
+        self.priority = int(priority)
+        self.priority_note = "normal priority"
         self.stats = LoopStatistics(self.period)
         self.error = None
         self.sample = None
@@ -89,6 +103,10 @@ class HapticLoop:
 
     def start(self):
         sys.setswitchinterval(self.switch_interval)
+        # Objects built at start-up (meshes, messages, rospy) move to a permanent generation,
+        # so the collector's full passes no longer scan them inside a haptic period.
+        gc.collect()
+        gc.freeze()
         self._thread.start()
 
     def stop(self, timeout=1.0):
@@ -116,7 +134,17 @@ class HapticLoop:
             self.on_step(s)
         return s
 
+    def _raise_priority(self):
+        if self.priority <= 0:
+            return
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(self.priority))
+            self.priority_note = f"SCHED_FIFO priority {self.priority}"
+        except (OSError, AttributeError) as exc:
+            self.priority_note = f"SCHED_FIFO {self.priority} refused ({exc}): normal priority"
+
     def _run(self):
+        self._raise_priority()
         clock = time.perf_counter
         next_deadline = clock() + self.period
         last = None
