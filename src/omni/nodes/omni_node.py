@@ -95,8 +95,8 @@ class OmniNode:
             on_step=self._on_step,
             priority=cfg.realtime_priority,
         )
+        self.loop.start()  # before the timers, which watch it
         self._wire()
-        self.loop.start()
         rospy.Timer(rospy.Duration(1.0), self._log_priority, oneshot=True)
 
     def _build_messages(self):
@@ -147,12 +147,16 @@ class OmniNode:
     def _on_step(self, sample):
         self.step_count += 1
         stamp = rospy.Time.from_sec(sample.stamp)
-        if self.step_count % self.cfg.pose_decimation == 0:
-            cv.fill_pose(self.pose_msg, stamp, sample.position, sample.rotation)
-            self.pub_pose.publish(self.pose_msg)
-        if self.step_count % self.cfg.force_decimation == 0:
-            cv.fill_wrench(self.wrench_msg, stamp, sample.force)
-            self.pub_force.publish(self.wrench_msg)
+        try:
+            if self.step_count % self.cfg.pose_decimation == 0:
+                cv.fill_pose(self.pose_msg, stamp, sample.position, sample.rotation)
+                self.pub_pose.publish(self.pose_msg)
+            if self.step_count % self.cfg.force_decimation == 0:
+                cv.fill_wrench(self.wrench_msg, stamp, sample.force)
+                self.pub_force.publish(self.wrench_msg)
+        except rospy.ROSException:  # topics closed while the node shuts down
+            if not rospy.is_shutdown():
+                raise
 
     # --- ROS callbacks: they only hand values to the haptic thread ---
     def _on_at_home(self, msg):
@@ -171,7 +175,7 @@ class OmniNode:
         return SetBoolResponse(success=True, message=f"feedback {'on' if req.data else 'off'}")
 
     def _publish_state(self, _event):
-        if self.loop.error is not None or not self.loop.running:
+        if self.loop.error is not None or self.loop.stopped:
             rospy.logfatal("omni: haptic loop stopped: %s", self.loop.error)
             rospy.signal_shutdown("haptic loop stopped")
             return
@@ -194,7 +198,7 @@ class OmniNode:
 
     def _publish_markers(self, _event):
         s = self.loop.sample
-        if s is None:
+        if s is None or rospy.is_shutdown():
             return
         stamp = rospy.Time.now()
         for m in (self.drill, self.proxy, self.arrow):

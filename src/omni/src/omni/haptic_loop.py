@@ -118,6 +118,11 @@ class HapticLoop:
     def running(self):
         return self._thread.is_alive()
 
+    @property
+    def stopped(self):
+        """True once a started loop has ended (stop() or an error)."""
+        return self._thread.ident is not None and not self._thread.is_alive()
+
     def step_once(self):
         """One step without pacing; returns the HapticSample."""
         d = self.device
@@ -163,7 +168,7 @@ class HapticLoop:
                 next_deadline += self.period
                 if clock() - next_deadline > 10 * self.period:  # far behind: do not burst
                     next_deadline = clock() + self.period
-        except (DeviceError, ValueError, FloatingPointError) as exc:
+        except Exception as exc:  # thread boundary: any fault stops the forces and is reported
             self.error = exc
         finally:
             self.controller.machine.stop()
