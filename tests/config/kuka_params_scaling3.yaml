@@ -1,0 +1,51 @@
+# TEST CONFIG: the default kuka_params_rt.yaml with scaling_factor 3.0, so the handle
+# (Sigma.7 workspace radius 0.075 m) can ask for targets far outside the workspace.
+# Robot side of the teleoperation (thesis 6.1.2, Table 3, plus time_out and scaling_factor).
+# Read once by kuka.config.load_config, which rejects unknown keys and any value outside the
+# range below, naming the key, the value and the range. Lengths in METRES, angles in DEGREES
+# in this file (the loader converts them to radians). Every position limit below constrains
+# the TOOL TIP (burr tip, frame tool_tip = tool_length along the flange z), in iiwa_link_0.
+#
+# key            meaning                                          default        unit   allowed
+# robot          iiwa model: DH, limits, URDF (iiwa_models.yaml)   LBR7R800       -      LBR7R800 | LBR14R820
+# flange         flange on the A7 flange (iiwa_models.yaml)       media_flange   -      none | media_flange | media_flange_touch
+# ip             robot controller address (smartPAD), used when   172.31.1.147   -      IPv4 address
+#                sim is false and no robot_ip is given
+# port           Sunrise Toolbox server port                      30001          -      1..65535
+# center_line    horizontal direction from the base towards the   [3, -1, 0]     -      any non-zero [x, y, 0]; z must be 0
+#                work area (tool tip workspace axis)
+# opening_angle  full angle of the workspace sector about         60             deg    (0, 180]
+#                center_line (top view, Fig. 6.5)
+# z_limits       [lower, upper] height of the tool tip            [0.04, 0.14]   m      0 <= lower < upper <= 1.2
+# sphere_limits  [inner, outer] distance of the tool tip from     [0.66, 0.78]   m      0 < inner < outer <= 1.3, and
+#                joint 2 (0, 0, d1), the hollow sphere                                  outer > |z - d1| at both z limits
+# tool_length    flange (iiwa_link_ee) to tool tip along flange z 0.2497         m      (0, 0.5]
+# tool_thickness burr diameter (URDF visual)                       0.005          m      (0, 0.05]
+# velocity_ptp   relative joint velocity of PTP motions (home)    0.2            -      (0, 1]
+# home_pos       home joints used when use_home_pos is true       [-18, 60, 0,   deg    inside the joint limits of `robot`
+#                (its tool tip becomes the workspace centre and    -60, 0, 60, 0]
+#                must lie inside the workspace)
+# use_home_pos   true: home_pos; false: home computed from the     false          -      true | false
+#                workspace centre (Appendix B)
+# time_out       no target on /Pose4kuka for this long: stop the   2.0            s      (0, 60]
+#                servo and go home
+# scaling_factor handle displacement -> tool displacement (0.8)    0.8            -      (0, 10]
+#
+# The default workspace holds the thesis's hole (T_KUKA^WS of config/KukaTWS.csv, near
+# (0.659, -0.220, 0.089) m): tool-tip heights 0.04..0.14 m, 0.66..0.78 m from joint 2, +-30 deg
+# about the centre line, every point of it reachable with the tool facing down.
+robot: LBR7R800
+flange: media_flange
+ip: 172.31.1.147
+port: 30001
+center_line: [3.0, -1.0, 0.0]
+opening_angle: 60.0
+z_limits: [0.04, 0.14]
+sphere_limits: [0.66, 0.78]
+tool_length: 0.2497
+tool_thickness: 0.005
+velocity_ptp: 0.2
+home_pos: [-18.0, 60.0, 0.0, -60.0, 0.0, 60.0, 0.0]
+use_home_pos: false
+time_out: 2.0
+scaling_factor: 3.0

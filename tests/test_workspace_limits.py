@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""rostest: driving the handle far outside the workspace never takes the tool tip out of it.
+
+With scaling_factor 3 the handle (0.07 m of its 0.075 m radius) asks for targets 0.21 m
+away: above the z limit, beyond both sphere limits, outside the opening angle. Every measured
+tool tip must stay inside (1 mm for servo tracking), and listener.py reports which rule acted.
+Straight down is left out: below z = 0 is rule 4, which shuts the application down by design
+(tested in the kuka package).
+"""
+
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+from geometry_msgs.msg import PoseStamped
+from std_msgs.msg import Int32
+from system_helpers import Latest, point, settle, wait_for
+
+from kuka.config import load_config
+from kuka.robot_model import load_robot_model
+from kuka.workspace import Workspace
+from teleop_msgs.msg import HapticState, KukaState, WorkspaceStatus
+
+FAR = 0.07  # m of handle displacement
+TOLERANCE = 1e-3  # m
+
+
+class WorkspaceLimitsTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_workspace_limits")
+        config = load_config(rospy.get_param("~kuka_config"))
+        cls.workspace = Workspace.from_config(config, load_robot_model(config.robot, config.flange))
+        cls.kuka = Latest("/kuka/state", KukaState, keep=True)
+        cls.status = Latest("/kuka/workspace_status", WorkspaceStatus, keep=True)
+        cls.haptic = Latest("/HapticDev/state", HapticState)
+        cls.hand = rospy.Publisher("/HapticDev/sim_hand", PoseStamped, queue_size=1, latch=True)
+        buttons = rospy.Publisher("/HapticDev/sim_buttons", Int32, queue_size=1)
+        wait_for(
+            lambda: cls.haptic.msg is not None and cls.haptic.msg.robot_home, 240.0, "robot home"
+        )
+
+        def main_loop():
+            buttons.publish(Int32(1))
+            return cls.haptic.msg.state == HapticState.MAIN_LOOP
+
+        wait_for(main_loop, 30.0, "MAIN_LOOP after pressing button 1", poll=0.2)
+        buttons.publish(Int32(0))
+
+    def hold_hand(self, p):
+        msg = PoseStamped()
+        msg.header.frame_id, msg.header.stamp = "sigma7_base", rospy.Time.now()
+        msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = p
+        msg.pose.orientation.w = 1.0
+        self.hand.publish(msg)
+
+    def tool(self):
+        m = self.kuka.msg
+        return None if m is None or not m.measured else point(m.tool_pose.position)
+
+    def outside_distance(self, p):
+        return np.linalg.norm(self.workspace.getConstrainedPosition(p).position - p)
+
+    def test_far_handle_targets_are_constrained_and_the_tool_stays_inside(self):
+        # haptic -x: up; +-y: sideways (opening angle); +z: along the centre line (outer
+        # sphere); -z: towards the base (inner sphere); and a diagonal
+        directions = [[-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1], [-1, 1, 1]]
+        rules = 0
+        for d in directions:
+            d = FAR * np.asarray(d, float) / np.linalg.norm(d)
+            self.hold_hand(d)
+            tool = settle(self.tool, 90.0, 5e-5, what=f"the tool for handle {d}")
+            status = self.status.msg
+            self.assertFalse(status.inside, f"handle {d}: raw target should be outside")
+            self.assertEqual(status.error, "")
+            rules |= status.rules_applied
+            np.testing.assert_allclose(tool, point(status.constrained), atol=TOLERANCE)
+            self.hold_hand([0.0, 0.0, 0.0])
+            settle(self.tool, 90.0, 5e-5, what="the tool back at the origin")
+        self.assertEqual(rules & 7, 7, f"rules 1-3 should all have acted, got bitmask {rules}")
+        worst = max(
+            self.outside_distance(point(m.tool_pose.position))
+            for m in self.kuka.messages()
+            if m.measured and m.mode == KukaState.REAL_TIME
+        )
+        self.assertLess(worst, TOLERANCE, f"a tool tip was {worst * 1e3:.2f} mm outside")
+        for s in self.status.messages():
+            self.assertLess(self.outside_distance(point(s.constrained)), 1e-9)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("teleop_tests", "workspace_limits", WorkspaceLimitsTest)
