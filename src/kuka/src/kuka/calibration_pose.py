@@ -1,0 +1,122 @@
+"""The calibration pose of Appendix D.2: tool facing down where the camera sees both markers.
+
+Shared by calibration.py (command line) and kuka_test.py (the calibration-first sequence of
+thesis chapter 7). The pose need not lie inside the teleoperation workspace; it must be
+reachable by the IK with the home orientation (tool z down, tool x along the centre line) and
+stay 2 deg inside every joint limit. Frames: iiwa_link_0; metres and radians in code, the
+config file and the parameters give millimetres.
+"""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+CONFIG_DIR = Path(__file__).resolve().parents[2] / "config"
+CALIBRATION_FILE = CONFIG_DIR / "calibration.yaml"
+CAMERA_MOUNT_FILE = CONFIG_DIR / "camera_mount.yaml"
+#: The calibration joints must stay this far inside the joint limits [rad] (as the guard).
+LIMIT_MARGIN = math.radians(2.0)
+#: The word that selects the configured position (calibration.yaml) in ~calibration_position.
+FROM_CONFIG = "config"
+
+
+class CalibrationError(ValueError):
+    """A bad calibration position, or one the robot cannot reach facing down."""
+
+
+def load_calibration_position(path=CALIBRATION_FILE):
+    """calibration_position_mm of calibration.yaml as (3,) [m]."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            data = yaml.safe_load(f)
+    except (OSError, yaml.YAMLError) as e:
+        raise CalibrationError(f"{path}: cannot read: {e}") from e
+    if not isinstance(data, dict) or set(data) != {"calibration_position_mm"}:
+        keys = sorted(data) if isinstance(data, dict) else data
+        raise CalibrationError(
+            f"{path}: expected exactly the key calibration_position_mm, got {keys}"
+        )
+    return parse_calibration_position(data["calibration_position_mm"], f"{path}")
+
+
+def parse_calibration_position(value, name="~calibration_position", path=CALIBRATION_FILE):
+    """(3,) [m] of a parameter value in mm, or None (no calibration move).
+
+    Accepted: "" or [] (None), "config" (the position of calibration.yaml at `path`), a list of
+    3 numbers [mm], or a string of one ("[656.1, -189.5, 139.2]" or "656.1 -189.5 139.2").
+    """
+    if isinstance(value, str):
+        text = value.strip()
+        if text == FROM_CONFIG:
+            return load_calibration_position(path)
+        if not text.startswith("["):
+            text = "[" + ", ".join(text.split()) + "]"
+        try:
+            value = yaml.safe_load(text)
+        except yaml.YAMLError as e:
+            raise CalibrationError(f"{name} = {value!r}: not a list of 3 numbers [mm]") from e
+    if value is None or (isinstance(value, list | tuple) and len(value) == 0):
+        return None
+    ok = isinstance(value, list | tuple) and len(value) == 3
+    ok = ok and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
+    if not ok or not np.all(np.isfinite(value)):
+        raise CalibrationError(
+            f"{name} = {value!r}: expected 3 finite numbers [mm] (tool tip in iiwa_link_0), "
+            f"'{FROM_CONFIG}' or empty"
+        )
+    return np.asarray(value, dtype=float) / 1000.0
+
+
+def calibration_pose(teleop, position):
+    """Tool-tip pose (4, 4) at position (3,) [m] with the home orientation (tool facing down)."""
+    T = teleop.home.tool_pose.copy()
+    T[:3, 3] = position
+    return T
+
+
+def calibration_joints(teleop, position, q_start=None):
+    """Joints (7,) [rad] putting the tool tip at position (3,) [m] facing down.
+
+    teleop: kuka.setup_ros.Teleop; the IK starts from q_start (default: the home joints).
+    Raises CalibrationError when the IK does not converge or the joints leave the limits
+    (less LIMIT_MARGIN).
+    """
+    T = calibration_pose(teleop, position)
+    start = teleop.home.joints if q_start is None else q_start
+    result = teleop.kinematics.ikine(T, start, max_iterations=500)
+    where = f"calibration position {np.round(np.asarray(position) * 1000, 2).tolist()} mm"
+    if not result.converged:
+        raise CalibrationError(
+            f"{where} is not reachable with the tool facing down (IK error "
+            f"{result.position_error * 1000:.2f} mm, {math.degrees(result.rotation_error):.2f} deg)"
+        )
+    if not teleop.model.within_limits(result.q, LIMIT_MARGIN):
+        raise CalibrationError(
+            f"{where}: joints {np.degrees(result.q).round(2).tolist()} deg are not within the "
+            f"joint limits less {math.degrees(LIMIT_MARGIN)} deg"
+        )
+    return result.q
+
+
+def load_camera_in_flange(path=CAMERA_MOUNT_FILE):
+    """camera_rgb_optical_frame in iiwa_link_ee (4, 4) [m] from camera_mount.yaml."""
+    with open(path, encoding="utf-8") as f:
+        mount = yaml.safe_load(f)["rgb_optical_in_flange"]
+    roll, pitch, yaw = mount["rpy"]
+    cr, sr, cp, sp, cy, sy = (f(a) for a in (roll, pitch, yaw) for f in (math.cos, math.sin))
+    T = np.eye(4)
+    T[:3, :3] = [
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ]
+    T[:3, 3] = mount["xyz"]
+    return T
+
+
+def camera_pose(teleop, q, camera_in_flange):
+    """camera_rgb_optical_frame in iiwa_link_0 (4, 4) [m] at joints q (7,) [rad]."""
+    flange = teleop.kinematics.fkine(q) @ np.linalg.inv(teleop.kinematics.tool)
+    return flange @ camera_in_flange
