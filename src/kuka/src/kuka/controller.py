@@ -1,13 +1,17 @@
 """The robot-side state machine of kuka_test.py (thesis 6.1.4 algorithm, Appendix C), ROS-free.
 
-connect_and_home() connects and moves PTP to the home pose; then a loop thread calls step():
+connect_and_home() connects and moves PTP to the home pose (or: connect(), move_ptp() to a
+calibration pose, set_home() with the measured workspace centre's home, go_home()); then a loop
+thread calls step():
 AT_HOME waits for a fresh target; REAL_TIME sends, each step, latest target -> IK (warm
 started from the last solution) -> safety checks -> sendJointsPositions; no target for
 time_out -> stop the servo, PTP home, AT_HOME again. A KstError or a failed check stops the
 servo (when the connection still works) and holds in STOPPED with the reason; stop() does the
 same on request. shutdown() stops the servo, goes home and closes.
 The client is a kuka.kst_client.KstClient (or anything with its methods); targets are tool-tip
-poses (4, 4) in iiwa_link_0 [m]; joints (7,) [rad].
+poses (4, 4) in iiwa_link_0 [m]; joints (7,) [rad]. Each target may carry a stamp (e.g. the
+haptic sample's); on_command(q, stamp), when set, is called in the loop thread after every
+servo command sent, with the stamp of the target that produced it (end-to-end latency).
 """
 
 import enum
@@ -47,7 +51,8 @@ class KukaController:
         self.w_task = w_task
         self.clock = clock
         self._lock = threading.Lock()
-        self._target = None  # (T, arrival time)
+        self._target = None  # (T, arrival time, stamp)
+        self.on_command = None  # callable(q (7,), stamp) after each servo command
         self._stop_request = None
         self.mode, self.reason = Mode.DISCONNECTED, ""
         self.commanded = self.measured = None
@@ -59,10 +64,10 @@ class KukaController:
         self._steps = 0
 
     # --- called from other threads -----------------------------------------------------------
-    def set_target(self, T):
-        """Latest target tool-tip pose (4, 4) in iiwa_link_0 [m]."""
+    def set_target(self, T, stamp=None):
+        """Latest target tool-tip pose (4, 4) in iiwa_link_0 [m]; stamp: passed to on_command."""
         with self._lock:
-            self._target = (np.array(T, dtype=float), self.clock())
+            self._target = (np.array(T, dtype=float), self.clock(), stamp)
 
     def stop(self, reason="stop requested"):
         """Ask the loop thread to stop the servo and hold (STOPPED)."""
@@ -75,14 +80,28 @@ class KukaController:
 
     def connect_and_home(self):
         """Connect, then PTP to the home joints at velocity_ptp (raises KstError)."""
-        self.client.connect()
-        self.measured = np.asarray(self.client.getJointsPositions())
+        self.connect()
         self.go_home()
 
-    def go_home(self, reason=""):
-        self._set_mode(Mode.HOMING, reason)
-        self.client.movePTPJointSpace(self.home.joints, self.velocity_ptp)
+    def connect(self):
+        """Connect and read the joints (raises KstError)."""
+        self.client.connect()
         self.measured = np.asarray(self.client.getJointsPositions())
+
+    def set_home(self, home):
+        """Replace the home pose (kuka.home.HomePose), e.g. after the camera calibration.
+        Only before the loop thread runs."""
+        self.home = home
+
+    def move_ptp(self, q, reason):
+        """PTP to joints q (7,) [rad] at velocity_ptp in mode HOMING with the reason (e.g.
+        "calibrating"); the mode stays HOMING until go_home(). Raises KstError."""
+        self._set_mode(Mode.HOMING, reason)
+        self.client.movePTPJointSpace(q, self.velocity_ptp)
+        self.measured = np.asarray(self.client.getJointsPositions())
+
+    def go_home(self, reason=""):
+        self.move_ptp(self.home.joints, reason)
         with self._lock:
             self._target = None  # a target from before homing is stale
         self._set_mode(Mode.AT_HOME, reason)
@@ -121,11 +140,11 @@ class KukaController:
                 self.client.realTime_stopDirectServoJoints()
                 self.go_home(f"no target for {self.time_out} s: back home")
                 return
-            self._servo(target[0])
+            self._servo(target[0], target[2])
         else:
             time.sleep(0.01)
 
-    def _servo(self, T):
+    def _servo(self, T, stamp=None):
         now = self.clock()
         dt = MAX_DT if self._last_step is None else min(max(now - self._last_step, 1e-4), MAX_DT)
         if self._last_step is not None:
@@ -138,6 +157,8 @@ class KukaController:
         self.guard.check(result, q, self.commanded, dt)
         self.client.sendJointsPositions(q)
         self.commanded, self._q_ik = q, result.q
+        if self.on_command is not None:
+            self.on_command(q, stamp)
         self._steps += 1
         if self._steps % MEASURE_EVERY == 0:
             self.measured = np.asarray(self.client.getJointsPositions())

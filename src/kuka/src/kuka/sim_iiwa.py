@@ -9,6 +9,8 @@ model.velocity_limits:
 - Servo (`startDirectServoJoints`, `jp_..._` ..., `stopDirectServoJoints`): each `jp` sets the
   destination to the target clamped per joint to +-servo_step_limit around the current
   position, answers `done` at once, and the joints move towards it at most at vmax.
+on_servo_command(target (7,) [rad], wall time [s, time.time()]), when set, is called in the
+protocol thread for every accepted servo `jp` (the end-to-end latency benchmark's end point).
 `nak` answers a target beyond the joint limits, NaN, a malformed or unknown command and a
 command in the wrong mode. The protocol runs in its own thread, one client at a time.
 """
@@ -82,6 +84,7 @@ class SimIiwaServer:
         self.commands_received = 0
         self.clients_served = 0
         self.last_servo_time = None  # time.monotonic() of the last servo `jp`
+        self.on_servo_command = None  # callable(target (7,), arrival wall time [s]) or None
 
     # --- state read by tests and nodes (thread-safe copies) ---------------------------------
     @property
@@ -229,13 +232,16 @@ class SimIiwaServer:
 
     def servo_step(self, target):
         """Servo destination = target clamped around the current joints; False if not servo."""
+        arrival = time.time()
         with self._lock:
             if self._mode != "servo":
                 return False
             lim = self.servo_step_limit
             self._servo_target = np.clip(target, self._joints - lim, self._joints + lim)
             self.last_servo_time = time.monotonic()
-            return True
+        if self.on_servo_command is not None:
+            self.on_servo_command(np.array(target, dtype=float), arrival)
+        return True
 
     def wait_servo_settled(self, timeout=2.0):
         """Let the joints reach the last servo destination (at most 0.07 rad away)."""

@@ -121,3 +121,36 @@ def test_shutdown_goes_home_and_closes(rig):
     controller.shutdown()
     assert not controller.client.connected
     assert tool_error(server, TELEOP.home.tool_pose) < 1e-3
+
+
+def test_each_command_carries_its_target_stamp_to_the_server(rig):
+    server, controller = rig
+    sent, arrived = [], []
+    controller.on_command = lambda q, stamp: sent.append((np.round(q, 4), stamp))
+    server.on_servo_command = lambda q, wall: arrived.append(q)
+    controller.connect_and_home()
+    T = TELEOP.home.tool_pose.copy()
+    for i in range(5):
+        T[0, 3] += 0.001
+        controller.set_target(T, stamp=f"sample {i}")
+        controller.step()  # the first step enters REAL_TIME, each further one sends
+    assert [stamp for _, stamp in sent] == [f"sample {i}" for i in range(1, 5)]
+    assert len(arrived) == len(sent)
+    for (q, _), q_server in zip(sent, arrived, strict=True):
+        np.testing.assert_array_equal(q, q_server)  # the protocol rounds to 1e-4
+
+
+def test_calibration_move_then_a_new_home(rig):
+    server, controller = rig
+    controller.connect()
+    assert controller.mode == Mode.DISCONNECTED
+    q = TELEOP.home.joints.copy()
+    q[0] += 0.2
+    controller.move_ptp(q, "calibrating")
+    assert (controller.mode, controller.reason) == (Mode.HOMING, "calibrating")
+    np.testing.assert_allclose(server.joints, q, atol=1e-4)
+    moved = setupROS(CONFIG, TELEOP.ws_center + [0.01, 0.0, 0.0])
+    controller.set_home(moved.home)
+    controller.go_home("going home")
+    assert (controller.mode, controller.reason) == (Mode.AT_HOME, "going home")
+    assert tool_error(server, moved.home.tool_pose) < 1e-3
