@@ -4,7 +4,10 @@
 Parameters (private): ~robot (LBR7R800 | LBR14R820), ~flange (media_flange, ...), ~host
 (127.0.0.1), ~port (30001; 0 = any free port), ~initial_joints (7 values [deg], default
 0, 30, 0, -60, 0, 60, 0: bent, every joint far from its limit), ~rate (1000 Hz motion
-integration), ~servo_step_limit (0.07 rad, as the real server). Sets ~bound_port to the port
+integration), ~servo_step_limit (0.07 rad, as the real server), ~publish_commands (false;
+true: every accepted servo `jp` is published on /sim_iiwa/command, sensor_msgs/JointState,
+header.stamp = its arrival wall time, position = the joints received [rad]: the end point of
+bench/bench_e2e_latency.py). Sets ~bound_port to the port
 actually bound. A bad parameter or a port in use is logged and the node exits with status 1.
 """
 
@@ -12,6 +15,7 @@ import sys
 
 import numpy as np
 import rospy
+from sensor_msgs.msg import JointState
 
 from kuka.robot_model import RobotModelError, load_robot_model
 from kuka.sim_iiwa import DEFAULT_INITIAL_JOINTS_DEG, SimIiwaError, SimIiwaServer
@@ -31,7 +35,12 @@ def load_params(get_param):
         "initial_joints": get_param("~initial_joints", list(DEFAULT_INITIAL_JOINTS_DEG)),
         "rate": get_param("~rate", 1000.0),
         "servo_step_limit": get_param("~servo_step_limit", 0.07),
+        "publish_commands": get_param("~publish_commands", False),
     }
+    if not isinstance(params["publish_commands"], bool):
+        raise SimIiwaParamError(
+            f"~publish_commands = {params['publish_commands']!r}: must be true or false"
+        )
     for key in ("robot", "flange", "host"):
         if not isinstance(params[key], str) or not params[key]:
             raise SimIiwaParamError(f"~{key} = {params[key]!r}: must be a non-empty string")
@@ -74,6 +83,15 @@ class SimIiwaNode:
         self.params = load_params(rospy.get_param)
         # ~fault, tests only (added by kuka-core): {nak_after: N} or {drop_after: N}.
         self.server = make_server(self.params, rospy.get_param("~fault", {}) or None)
+        if self.params["publish_commands"]:
+            self.command_pub = rospy.Publisher("/sim_iiwa/command", JointState, queue_size=100)
+            self.names = [f"iiwa_joint_{i + 1}" for i in range(7)]
+            self.server.on_servo_command = self.on_servo_command
+
+    def on_servo_command(self, q, wall_time):
+        msg = JointState(name=self.names, position=q.tolist())
+        msg.header.stamp = rospy.Time.from_sec(wall_time)
+        self.command_pub.publish(msg)
 
     def run(self):
         self.server.start()

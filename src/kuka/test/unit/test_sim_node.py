@@ -29,6 +29,7 @@ def test_defaults():
         "initial_joints": [0.0, 30.0, 0.0, -60.0, 0.0, 60.0, 0.0],
         "rate": 1000.0,
         "servo_step_limit": 0.07,
+        "publish_commands": False,
     }
 
 
@@ -54,6 +55,7 @@ def test_server_is_built_from_the_parameters():
         ({"initial_joints": [0, 30, 0]}, "~initial_joints"),
         ({"initial_joints": [0, 30, 0, -60, 0, 60, "x"]}, "~initial_joints"),
         ({"rate": "fast"}, "~rate"),
+        ({"publish_commands": "yes"}, "~publish_commands"),
     ],
 )
 def test_bad_parameter_names_itself(values, match):
