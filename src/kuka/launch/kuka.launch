@@ -6,6 +6,9 @@
   <arg name="port" default="30001" doc="KST server port (1..65535)"/>
   <arg name="config" default="$(find kuka)/config/kuka_params_rt.yaml" doc="kuka_params_rt.yaml"/>
   <arg name="ws_center_file" default="$(find kuka)/config/KukaTWS.csv" doc="T_KUKA^WS in mm; empty: centre of the limits"/>
+  <arg name="ws_center_source" default="file" doc="file: ws_center_file at start; topic: wait for the latched /kuka/ws_center (computation.py)"/>
+  <arg name="calibration_position" default="" doc="'': no calibration move; 'config': config/calibration.yaml; or '[x, y, z]' mm (tool tip in iiwa_link_0): PTP there, call /camera/calibrate, wait for /kuka/ws_center (needs ws_center_source:=topic)"/>
+  <arg name="publish_commands" default="false" doc="true: kuka_test publishes /kuka/command and sim_iiwa /sim_iiwa/command (latency measurement)"/>
 
   <!-- A real run must name the robot: fail fast instead of guessing an address. -->
   <param unless="$(arg sim)" name="kuka_test/robot_ip" value="$(eval arg('robot_ip') or _fail_robot_ip_required_with_sim_false)"/>
@@ -16,6 +19,7 @@
   <node if="$(arg sim)" name="sim_iiwa" pkg="kuka" type="sim_iiwa.py" output="screen" required="true">
     <param name="robot" value="$(arg robot)"/>
     <param name="port" value="$(arg port)"/>
+    <param name="publish_commands" value="$(arg publish_commands)"/>
   </node>
 
   <node name="kuka_test" pkg="kuka" type="kuka_test.py" output="screen" required="true">
@@ -23,6 +27,9 @@
     <param name="port" value="$(arg port)"/>
     <param name="config" value="$(arg config)"/>
     <param name="ws_center_file" value="$(arg ws_center_file)"/>
+    <param name="ws_center_source" value="$(arg ws_center_source)"/>
+    <param name="calibration_position" value="$(arg calibration_position)"/>
+    <param name="publish_commands" value="$(arg publish_commands)"/>
   </node>
 
   <arg name="rviz" default="false" doc="true: open rviz/workspace.rviz (needs a display)"/>
@@ -31,5 +38,6 @@
   <node name="listener" pkg="kuka" type="listener.py" output="screen" required="true">
     <param name="config" value="$(arg config)"/>
     <param name="ws_center_file" value="$(arg ws_center_file)"/>
+    <param name="ws_center_source" value="$(arg ws_center_source)"/>
   </node>
 </launch>

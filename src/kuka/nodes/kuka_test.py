@@ -1,14 +1,29 @@
 #!/usr/bin/env python3
-"""kuka_test.py (thesis 6.1.1, Appendix C): home PTP, then the real-time loop on /Pose4kuka.
+"""kuka_test.py (thesis 6.1.1, 7, Appendices C, D.2): [calibration,] home PTP, then the loop.
 
-Connects with the KST client to ~robot_ip:~port (sim: 127.0.0.1), PTPs home at velocity_ptp,
-then a loop thread runs kuka.controller.KukaController (latest target -> IK -> checks ->
+Start-up sequence (thesis chapter 7): the workspace centre comes from KukaTWS.csv
+(~ws_center_source "file") or from the latched /kuka/ws_center (PoseStamped, iiwa_link_0, m;
+"topic"). With ~calibration_position the robot first moves PTP (velocity_ptp, mode HOMING,
+reason "calibrating") to that tool-tip pose facing down, calls ~calibrate_service
+(teleop_msgs/Calibrate, frames 0) and waits up to ~ws_center_timeout for a /kuka/ws_center
+stamped after reaching the pose; setupROS then uses that centre. The latched /kuka/home_pose
+(PoseStamped, iiwa_link_0: the home tool-tip pose, the haptic mapping's anchor) is published
+once home is known, then the robot moves PTP home (reason "going home") -> AT_HOME.
+
+Connects with the KST client to ~robot_ip:~port (sim: 127.0.0.1); after homing a loop thread
+runs kuka.controller.KukaController (latest target -> IK -> checks ->
 sendJointsPositions). Publishes /kuka/state (teleop_msgs/KukaState), /joint_states (measured,
 iiwa_joint_1..7) and the latched /kuka/at_home (std_msgs/Bool); offers /kuka/stop
 (std_srvs/Trigger). On shutdown: stop the servo, PTP home, close.
 Params: ~config, ~ws_center_file (as listener.py), ~sim (true), ~robot_ip ("" = the config's
 ip), ~port (the config's port), ~port_param (name of a parameter holding the port, e.g.
-/sim_iiwa/bound_port, waited for; tests use it with a free port), ~publish_rate (50 Hz).
+/sim_iiwa/bound_port, waited for; tests use it with a free port), ~publish_rate (50 Hz),
+~ws_center_source ("file" | "topic"), ~calibration_position ("" = no calibration move;
+"config" = config/calibration.yaml; or 3 numbers [mm], tool tip in iiwa_link_0; needs
+~ws_center_source topic), ~calibrate_service ("/camera/calibrate"; "" = do not call, only
+wait), ~ws_center_timeout (120 s), ~publish_commands (false; true: /kuka/command,
+sensor_msgs/JointState, header.stamp = the haptic stamp of the target that produced the
+command, position = the joints sent [rad], one message per servo command).
 """
 
 import sys
@@ -22,13 +37,49 @@ from std_msgs.msg import Bool
 from std_srvs.srv import Trigger, TriggerResponse
 
 from kuka import conversions
-from kuka.config import CONFIG_FILE, ConfigError
+from kuka.calibration_pose import CalibrationError, calibration_joints, parse_calibration_position
+from kuka.config import CONFIG_FILE, ConfigError, load_config
 from kuka.controller import KukaController, Mode
 from kuka.home import HomeError
 from kuka.kst_client import KstClient, KstError
-from kuka.setup_ros import SetupError, load_teleop
+from kuka.setup_ros import SetupError, load_teleop, setupROS
 from kuka.ws_center import WS_CENTER_FILE, WsCenterError
 from teleop_msgs.msg import KukaState
+from teleop_msgs.srv import Calibrate
+
+BASE = "iiwa_link_0"
+WS_CENTER_SOURCES = ("file", "topic")
+
+
+def read_sequence_params():
+    """The start-up sequence parameters, validated (logged with the others)."""
+    source = rospy.get_param("~ws_center_source", "file")
+    if source not in WS_CENTER_SOURCES:
+        raise ConfigError(f"~ws_center_source = {source!r}: allowed {WS_CENTER_SOURCES}")
+    calibration = parse_calibration_position(rospy.get_param("~calibration_position", ""))
+    if calibration is not None and source != "topic":
+        raise ConfigError(
+            "~calibration_position is set but ~ws_center_source = 'file': the centre measured "
+            "at the calibration pose comes on /kuka/ws_center, use ~ws_center_source topic"
+        )
+    service = rospy.get_param("~calibrate_service", "/camera/calibrate")
+    if not isinstance(service, str):
+        raise ConfigError(f"~calibrate_service = {service!r}: a service name or ''")
+    timeout = rospy.get_param("~ws_center_timeout", 120.0)
+    if isinstance(timeout, bool) or not isinstance(timeout, int | float) or not 0 < timeout <= 3600:
+        raise ConfigError(f"~ws_center_timeout = {timeout!r}: allowed range (0, 3600] s")
+    publish_commands = rospy.get_param("~publish_commands", False)
+    if not isinstance(publish_commands, bool):
+        raise ConfigError(f"~publish_commands = {publish_commands!r}: must be true or false")
+    params = {
+        "ws_center_source": source,
+        "calibration_position": calibration,
+        "calibrate_service": service,
+        "ws_center_timeout": float(timeout),
+        "publish_commands": publish_commands,
+    }
+    rospy.loginfo("%s: start-up sequence %s", rospy.get_name(), params)
+    return params
 
 
 def read_params(config):
@@ -55,6 +106,7 @@ def read_params(config):
 class KukaTestNode:
     def __init__(self, teleop, params):
         self.teleop = teleop
+        self.params = params
         client = KstClient(
             params["host"],
             params["port"],
@@ -66,6 +118,14 @@ class KukaTestNode:
         self.state_pub = rospy.Publisher("/kuka/state", KukaState, queue_size=1)
         self.joint_pub = rospy.Publisher("/joint_states", JointState, queue_size=1)
         self.at_home_pub = rospy.Publisher("/kuka/at_home", Bool, queue_size=1, latch=True)
+        self.home_pose_pub = rospy.Publisher(
+            "/kuka/home_pose", PoseStamped, queue_size=1, latch=True
+        )
+        if params["publish_commands"]:
+            self.command_pub = rospy.Publisher("/kuka/command", JointState, queue_size=100)
+            self.command_msg = JointState(name=list(teleop.model.joint_names))
+            self.controller.on_command = self.on_command
+        self._ws_center = None
         self._at_home = None
         self._running = True
         rospy.Subscriber("/Pose4kuka", PoseStamped, self.on_target, queue_size=1)
@@ -76,7 +136,84 @@ class KukaTestNode:
         if msg.header.frame_id != "iiwa_link_0":
             rospy.logwarn_throttle(5.0, "ignoring /Pose4kuka in frame %r", msg.header.frame_id)
             return
-        self.controller.set_target(conversions.pose_to_matrix(msg.pose))
+        self.controller.set_target(conversions.pose_to_matrix(msg.pose), msg.header.stamp)
+
+    def on_command(self, q, stamp):
+        """Loop thread: one /kuka/command per servo command (serialised in publish())."""
+        msg = self.command_msg
+        msg.header.stamp = stamp if stamp is not None else rospy.Time()
+        msg.position = q.tolist()
+        self.command_pub.publish(msg)
+
+    def on_ws_center(self, msg):
+        self._ws_center = msg
+
+    def wait_ws_center(self, since):
+        """Position (3,) [m] of the first /kuka/ws_center stamped at or after `since` (or any)."""
+        timeout = self.params["ws_center_timeout"]
+        rospy.loginfo("%s: waiting for /kuka/ws_center (up to %.0f s)", rospy.get_name(), timeout)
+        deadline = rospy.get_time() + timeout
+        while not rospy.is_shutdown():
+            msg = self._ws_center
+            if msg is not None and (since is None or msg.header.stamp >= since):
+                if msg.header.frame_id != BASE:
+                    raise CalibrationError(
+                        f"/kuka/ws_center is in frame {msg.header.frame_id!r}, expected {BASE!r}"
+                    )
+                return conversions.position(msg.pose.position)
+            if rospy.get_time() > deadline:
+                after = "" if since is None else f" stamped after {since.to_sec():.3f}"
+                raise CalibrationError(
+                    f"no /kuka/ws_center{after} within ~ws_center_timeout = {timeout} s "
+                    "(is computation.py running?)"
+                )
+            rospy.sleep(0.05)
+        raise rospy.ROSInterruptException("shut down while waiting for /kuka/ws_center")
+
+    def calibrate(self, service):
+        """Call the camera calibration service (teleop_msgs/Calibrate, frames 0)."""
+        timeout = self.params["ws_center_timeout"]
+        try:
+            rospy.wait_for_service(service, timeout=timeout)
+            response = rospy.ServiceProxy(service, Calibrate)(frames=0)
+        except (rospy.ROSException, rospy.ServiceException) as e:
+            raise CalibrationError(f"~calibrate_service {service}: {e}") from e
+        if not response.success:
+            raise CalibrationError(f"{service} failed: {response.message}")
+        rospy.loginfo("%s: %s: %s", rospy.get_name(), service, response.message)
+
+    def start_up(self, q_calibration):
+        """The thesis's sequence up to AT_HOME (see the module docstring)."""
+        p, c = self.params, self.controller
+        if p["ws_center_source"] == "topic":
+            rospy.Subscriber("/kuka/ws_center", PoseStamped, self.on_ws_center, queue_size=1)
+        center = None
+        if p["ws_center_source"] == "topic" and q_calibration is None:
+            center = self.wait_ws_center(None)
+        c.connect()
+        if q_calibration is not None:
+            c.move_ptp(q_calibration, "calibrating")
+            since = rospy.Time.now()
+            rospy.loginfo(
+                "%s: at the calibration pose %s mm",
+                rospy.get_name(),
+                (p["calibration_position"] * 1000).round(2).tolist(),
+            )
+            if p["calibrate_service"]:
+                self.calibrate(p["calibrate_service"])
+            center = self.wait_ws_center(since)
+        if center is not None:
+            self.teleop = setupROS(self.teleop.config, center)
+            c.set_home(self.teleop.home)
+            rospy.loginfo(
+                "%s: workspace centre %s m from /kuka/ws_center",
+                rospy.get_name(),
+                center.round(5).tolist(),
+            )
+        home = PoseStamped(pose=conversions.matrix_to_pose(self.teleop.home.tool_pose))
+        home.header.stamp, home.header.frame_id = rospy.Time.now(), BASE
+        self.home_pose_pub.publish(home)
+        c.go_home("going home")
 
     def on_stop(self, _request):
         self.controller.stop("stop requested on /kuka/stop")
@@ -116,8 +253,8 @@ class KukaTestNode:
                 log = rospy.logerr if last == Mode.STOPPED else rospy.loginfo
                 log("%s: %s %s", rospy.get_name(), last.name, self.controller.reason)
 
-    def run(self):
-        self.controller.connect_and_home()
+    def run(self, q_calibration=None):
+        self.start_up(q_calibration)
         rospy.loginfo(
             "%s: at home %s deg",
             rospy.get_name(),
@@ -139,7 +276,11 @@ def main():
     try:
         config_file = rospy.get_param("~config", str(CONFIG_FILE))
         ws_file = rospy.get_param("~ws_center_file", str(WS_CENTER_FILE))
-        teleop = load_teleop(config_file, ws_file)
+        sequence = read_sequence_params()
+        if sequence["ws_center_source"] == "file":
+            teleop = load_teleop(config_file, ws_file)
+        else:  # provisional (centre of the limits): IK start and orientation of the calibration
+            teleop = setupROS(load_config(config_file))
         rospy.loginfo(
             "%s: config %s (%s), ws_center_file %r",
             rospy.get_name(),
@@ -147,13 +288,18 @@ def main():
             teleop.config,
             ws_file,
         )
-        node = KukaTestNode(teleop, read_params(teleop.config))
-    except (ConfigError, WsCenterError, SetupError, HomeError, ValueError) as e:
+        q_calibration = None
+        if sequence["calibration_position"] is not None:
+            q_calibration = calibration_joints(teleop, sequence["calibration_position"])
+        node = KukaTestNode(teleop, {**read_params(teleop.config), **sequence})
+    except (ConfigError, WsCenterError, SetupError, HomeError, CalibrationError, ValueError) as e:
         rospy.logfatal("%s: %s", rospy.get_name(), e)
         sys.exit(1)
     try:
-        node.run()
-    except KstError as e:
+        node.run(q_calibration)
+    except rospy.ROSInterruptException:
+        node.controller.client.close()
+    except (KstError, CalibrationError, SetupError, HomeError) as e:
         node.controller.fault(str(e))
         node.publish()
         rospy.logfatal("%s: %s", rospy.get_name(), e)

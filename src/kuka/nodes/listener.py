@@ -7,7 +7,10 @@ Subscribes /HapticDev/pose (PoseStamped, sigma7_base). Publishes on every sample
 MarkerArray: the workspace boundary) and /kuka/target_markers (raw and constrained target).
 A target in a forbidden region (rule 4) is published as an error and shuts the node down
 (exit 1), as the thesis says. Params: ~config (kuka_params_rt.yaml), ~ws_center_file
-(KukaTWS.csv; empty: the centre of the configured limits).
+(KukaTWS.csv; empty: the centre of the configured limits), ~ws_center_source ("file": that
+file at start; "topic": wait for the latched /kuka/ws_center, PoseStamped in iiwa_link_0 [m],
+and redo setupROS on every new one, so that after a camera calibration the mapping's anchor is
+the one kuka_test.py homes to; haptic samples before the first centre are dropped).
 """
 
 import sys
@@ -17,56 +20,101 @@ from geometry_msgs.msg import PoseStamped
 from visualization_msgs.msg import MarkerArray
 
 from kuka import conversions
-from kuka.config import CONFIG_FILE, ConfigError
+from kuka.config import CONFIG_FILE, ConfigError, load_config
 from kuka.home import HomeError
-from kuka.setup_ros import SetupError, load_teleop
+from kuka.setup_ros import SetupError, load_teleop, setupROS
 from kuka.workspace import WorkspaceError
 from kuka.ws_center import WS_CENTER_FILE, WsCenterError
 from teleop_msgs.msg import WorkspaceStatus
 
 BASE = "iiwa_link_0"
 HAPTIC_FRAME = "sigma7_base"
+WS_CENTER_SOURCES = ("file", "topic")
 
 
-def teleop_from_params():
-    """setupROS from the node's parameters (read here, once)."""
-    config_file = rospy.get_param("~config", str(CONFIG_FILE))
-    ws_file = rospy.get_param("~ws_center_file", str(WS_CENTER_FILE))
-    teleop = load_teleop(config_file, ws_file)
+def log_teleop(teleop, what):
     rospy.loginfo(
-        "%s: config %s, ws_center_file %r: %s; workspace centre %s m, home tool tip %s m",
+        "%s: %s: workspace centre %s m, home tool tip %s m",
         rospy.get_name(),
-        config_file,
-        ws_file,
-        teleop.config,
+        what,
         teleop.ws_center.round(4).tolist(),
         teleop.home.tool_position.round(4).tolist(),
     )
-    return teleop
+
+
+def read_params():
+    """The node's parameters (read here, once), validated and logged; the config loaded."""
+    config_file = rospy.get_param("~config", str(CONFIG_FILE))
+    ws_file = rospy.get_param("~ws_center_file", str(WS_CENTER_FILE))
+    source = rospy.get_param("~ws_center_source", "file")
+    if source not in WS_CENTER_SOURCES:
+        raise ConfigError(f"~ws_center_source = {source!r}: allowed {WS_CENTER_SOURCES}")
+    config = load_config(config_file)
+    rospy.loginfo(
+        "%s: config %s (%s), ws_center_source %r, ws_center_file %r",
+        rospy.get_name(),
+        config_file,
+        config,
+        source,
+        ws_file,
+    )
+    return config_file, config, source, ws_file
 
 
 class Listener:
-    def __init__(self, teleop):
+    def __init__(self, teleop, config=None):
+        """teleop: a kuka.setup_ros.Teleop, or None to wait for /kuka/ws_center (then config
+        is the KukaConfig to run setupROS with)."""
         self.teleop = teleop
+        self.config = config
         self.failed = None
         self.pose_pub = rospy.Publisher("/Pose4kuka", PoseStamped, queue_size=1)
         self.status_pub = rospy.Publisher("/kuka/workspace_status", WorkspaceStatus, queue_size=1)
         self.target_pub = rospy.Publisher("/kuka/target_markers", MarkerArray, queue_size=1)
-        markers = rospy.Publisher("/kuka/workspace_markers", MarkerArray, queue_size=1, latch=True)
-        markers.publish(
-            conversions.line_markers(teleop.workspace.boundary_lines(), BASE, rospy.Time.now())
+        self.markers_pub = rospy.Publisher(
+            "/kuka/workspace_markers", MarkerArray, queue_size=1, latch=True
         )
+        if teleop is None:
+            rospy.loginfo("%s: waiting for /kuka/ws_center", rospy.get_name())
+            rospy.Subscriber("/kuka/ws_center", PoseStamped, self.on_ws_center, queue_size=1)
+        else:
+            self.publish_markers()
         rospy.Subscriber("/HapticDev/pose", PoseStamped, self.on_haptic_pose, queue_size=1)
 
+    def publish_markers(self):
+        lines = self.teleop.workspace.boundary_lines()
+        self.markers_pub.publish(conversions.line_markers(lines, BASE, rospy.Time.now()))
+
+    def on_ws_center(self, msg):
+        if msg.header.frame_id != BASE:
+            rospy.logerr(
+                "%s: ignoring /kuka/ws_center in frame %r", rospy.get_name(), msg.header.frame_id
+            )
+            return
+        try:
+            teleop = setupROS(self.config, conversions.position(msg.pose.position))
+        except (SetupError, HomeError) as e:
+            self.failed = f"/kuka/ws_center: {e}"
+            rospy.logfatal("%s: %s", rospy.get_name(), self.failed)
+            rospy.signal_shutdown(self.failed)
+            return
+        self.teleop = teleop  # one assignment: the haptic callback sees the old or the new one
+        log_teleop(teleop, "/kuka/ws_center")
+        self.publish_markers()
+
     def on_haptic_pose(self, msg):
+        teleop = self.teleop  # one Teleop for the whole sample
+        if teleop is None:
+            rospy.logwarn_throttle(5.0, "dropping /HapticDev/pose: no /kuka/ws_center yet")
+            return
         if msg.header.frame_id not in (HAPTIC_FRAME, ""):
             rospy.logwarn_throttle(5.0, "ignoring /HapticDev/pose in frame %r", msg.header.frame_id)
             return
-        raw = self.teleop.mapping.haptic_to_robot(conversions.position(msg.pose.position))
+        raw = teleop.mapping.haptic_to_robot(conversions.position(msg.pose.position))
         status = WorkspaceStatus(header=msg.header, raw=conversions.to_point(raw))
         status.header.frame_id = BASE
         try:
-            constrained = self.teleop.workspace.getConstrainedPosition(raw)
+            constrained = teleop.workspace.getConstrainedPosition(raw)
         except WorkspaceError as e:
             status.rules_applied = WorkspaceStatus.RULE_FORBIDDEN
             status.error = str(e)
@@ -78,7 +126,7 @@ class Listener:
         status.constrained = conversions.to_point(constrained.position)
         status.inside = constrained.inside
         status.rules_applied = constrained.rules
-        T = self.teleop.home.tool_pose.copy()
+        T = teleop.home.tool_pose.copy()
         T[:3, 3] = constrained.position
         out = PoseStamped(pose=conversions.matrix_to_pose(T))
         out.header.stamp, out.header.frame_id = msg.header.stamp, BASE
@@ -99,7 +147,13 @@ class Listener:
 def main():
     rospy.init_node("listener")
     try:
-        listener = Listener(teleop_from_params())
+        config_file, config, source, ws_file = read_params()
+        if source == "file":
+            teleop = load_teleop(config_file, ws_file)
+            log_teleop(teleop, f"ws_center_file {ws_file!r}")
+            listener = Listener(teleop)
+        else:
+            listener = Listener(None, config)
     except (ConfigError, WsCenterError, SetupError, HomeError) as e:
         rospy.logfatal("%s: %s", rospy.get_name(), e)
         sys.exit(1)
