@@ -128,7 +128,9 @@ class KukaTestNode:
         self._ws_center = None
         self._at_home = None
         self._running = True
-        rospy.Subscriber("/Pose4kuka", PoseStamped, self.on_target, queue_size=1)
+        rospy.Subscriber(  # no Nagle delay on the 1 kHz stream
+            "/Pose4kuka", PoseStamped, self.on_target, queue_size=1, tcp_nodelay=True
+        )
         rospy.Service("/kuka/stop", Trigger, self.on_stop)
         rospy.Timer(rospy.Duration(1.0 / params["publish_rate"]), self.publish)
 

@@ -79,7 +79,9 @@ class Listener:
             rospy.Subscriber("/kuka/ws_center", PoseStamped, self.on_ws_center, queue_size=1)
         else:
             self.publish_markers()
-        rospy.Subscriber("/HapticDev/pose", PoseStamped, self.on_haptic_pose, queue_size=1)
+        rospy.Subscriber(  # no Nagle delay on the 1 kHz stream
+            "/HapticDev/pose", PoseStamped, self.on_haptic_pose, queue_size=1, tcp_nodelay=True
+        )
 
     def publish_markers(self):
         lines = self.teleop.workspace.boundary_lines()
