@@ -234,6 +234,13 @@ def report(args, rec, rows, unmatched, samples):
         "",
         f"Targets p50 <= {TARGET_P50} ms, p99 <= {TARGET_P99} ms: {verdict}.",
         "",
+        "End to end uses only header stamps (the haptic stamp and the server's arrival wall "
+        "time, one clock), so it does not depend on this recorder. The components use this "
+        "process's receipt times, which include one ROS hop and this process's own scheduling "
+        "delay (it takes three 1 kHz streams on a 2-core machine): they show where time goes, "
+        "not exact figures, and can be negative when the recorder is late. Samples superseded "
+        "before the loop took them are not counted.",
+        "",
     ]
     text = "\n".join(lines)
     print(text)
