@@ -210,7 +210,8 @@ def report(args, rec, rows, unmatched, samples):
         "## End-to-end latency (bench/bench_e2e_latency.py, provisional)",
         "",
         f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python "
-        f"{platform.python_version()}; shared with other runs, so figures are provisional. "
+        f"{platform.python_version()}; shared with other runs, so figures are provisional "
+        f"(1-min load average at the end: {os.getloadavg()[0]:.1f}). "
         f"Source: {'omni_node.py' if args.with_omni else 'fake haptic publisher'} at "
         f"{HAPTIC_HZ:.0f} Hz, {args.duration:.0f} s recorded; sim_iiwa + kuka_test + listener "
         "(+ this recorder) running.",
