@@ -29,7 +29,7 @@
     <arg name="port" value="$(arg port)"/>
     <arg name="config" value="$(arg kuka_config)"/>
     <arg name="ws_center_source" value="topic"/>
-    <arg name="calibrate" value="$(arg camera_calibration)"/>
+    <arg name="calibration_position" value="$(eval 'config' if arg('camera_calibration') else '')"/>
     <arg name="publish_commands" value="$(arg publish_commands)"/>
   </include>
 
@@ -37,6 +37,8 @@
     <arg name="driver" value="$(arg camera_driver)"/>
     <arg name="camera_calibration" value="$(arg camera_calibration)"/>
     <arg name="output_csv" value="$(arg output_dir)/KukaTWS.csv"/>
+    <!-- kuka_test asks for the calibration once the robot is at the calibration pose -->
+    <arg name="calibrate_at_start" value="false"/>
   </include>
 
   <include file="$(find omni)/launch/omni_node.launch">

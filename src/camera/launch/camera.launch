@@ -12,6 +12,7 @@
   <arg name="noise_std" default="2.0" doc="sim pixel noise [grey levels], 0..50"/>
   <arg name="blur_sigma" default="0.5" doc="sim Gaussian blur [px], 0..10"/>
   <arg name="continuous" default="false" doc="RGB_reader: publish /camera/relative_pose every ~frames frames (else on /camera/calibrate)"/>
+  <arg name="calibrate_at_start" default="true" doc="computation.py calls /camera/calibrate at start (camera mode); false when something else (kuka_test.py at the calibration pose) calls it"/>
   <arg name="cloud_folder" default="" doc="PointCloud_reader .ply folder; empty: $ROS_HOME/clouds"/>
 
   <node if="$(eval driver == 'sim')" pkg="camera" type="camera_node.py" name="camera_node" output="screen" required="true">
@@ -34,6 +35,7 @@
     <param name="kuka_t_qr" value="$(arg kuka_t_qr)"/>
     <param name="cad_config" value="$(arg cad_config)"/>
     <param name="output_csv" value="$(arg output_csv)"/>
+    <param name="calibrate_at_start" value="$(arg calibrate_at_start)"/>
   </node>
 
   <node pkg="camera" type="PointCloud_reader.py" name="PointCloud_reader" output="screen">
