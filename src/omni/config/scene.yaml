@@ -14,3 +14,9 @@ guide:
   funnel_depth: 0.025        # rim height above the bottom face
   neck: 0.003                # length of the through-hole below the funnel
   segments: 64
+# Burr model of the haptic meshes (meshes/*_haptic.stl; see omni.mesh_generator): the solids
+# are grown horizontally by burr radius - clearance, so the proxy (the burr's axis tip) keeps
+# the whole burr out of them. The burr diameter is kuka_params_rt.yaml's tool_thickness (5 mm,
+# one source of truth); with the 5 mm holes the axis then has `clearance` of play in each hole.
+burr:
+  clearance: 0.0003          # radial play of the burr's axis in the target and guide holes

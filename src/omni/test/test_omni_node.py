@@ -95,8 +95,8 @@ class OmniNodeTest(unittest.TestCase):
             p["center_line"], ws + np.array([0, 0, p["home_offset"]]), p["scaling_factor"]
         )
         A, b = work_area_to_haptic(mapping, ws, p["center_line"])
-        up = A[:, 2] / np.linalg.norm(A[:, 2])
-        # the hand reaches 5 mm into the guide from below, 10 mm off the hole axis
+        # from the home pose (the burr's shaft in the guide's hole, the tip in the guide's
+        # column) the hand pulls 10 mm sideways: the column's wall holds the tool
         target = A @ np.array([0.010, 0.0, 0.025]) + b
         msg = PoseStamped()
         msg.header.frame_id = "sigma7_base"
@@ -104,8 +104,8 @@ class OmniNodeTest(unittest.TestCase):
         msg.pose.orientation.w = 1.0
         self.hand.publish(msg)
         self.wait_for(
-            lambda: self.force is not None and self.force @ -up > 1.0,
-            "the guide pushing the tool down (> 1 N)",
+            lambda: self.force is not None and np.linalg.norm(self.force) > 1.0,
+            "the guide holding the tool (> 1 N)",
         )
         self.assertTrue(self.set_feedback(False).success)
         self.wait_for(

@@ -13,7 +13,29 @@ the axis: a tool inside the funnel touches its front side (CHAI3D renders front 
   down to the through-hole of the target's diameter, whose ``neck`` is a short cylinder ending
   at the bottom face.
 
-Run ``rosrun omni generate_meshes.py`` to rewrite src/omni/meshes/*.stl from config/scene.yaml.
+Burr model (configuration space): the haptic proxy is a point, the burr's axis tip, but the burr
+is a cylinder of ``burr_diameter`` about a vertical axis (the tool's z points down at every
+pose) with its shaft above the tip. The burr touches a solid exactly when its tip lies in the
+solid grown by the burr's cross-section and swept down along the shaft (a Minkowski sum), so the
+haptic meshes are built from that:
+
+- every solid grows horizontally by ``offset`` = burr radius - ``clearance``: holes shrink by
+  it, outer walls grow by it, horizontal faces stay (the burr's flat end). With the thesis's
+  5 mm burr in the 5 mm holes the axis keeps exactly ``clearance`` of play (the guide's hole is
+  the target's size "so that a perfect match between the two parts is guaranteed");
+- the guide is swept down along the shaft to ``bottom`` (inside the prism, below the hole's
+  bottom): while the shaft is in the guide's hole the tip stays in one column of radius
+  ``clearance`` from the funnel down to the hole's bottom, and nowhere under the guide can the
+  tip move sideways (its shaft would cut the guide);
+- the prism's haptic hole is a hair wider than that column (its polygon circumscribes the
+  column's), so its walls lie inside the swept guide and cannot catch the proxy at a seam; the
+  hole's bottom ends the column.
+
+Not modelled: the rounding of the prism's outer corners (outside the workspace). The real
+solids (offset 0, no sweep) are drawn in rviz.
+
+Run ``rosrun omni generate_meshes.py`` to rewrite src/omni/meshes/*.stl from config/scene.yaml
+and the burr diameter (kuka_params_rt.yaml ``tool_thickness``).
 """
 
 import numpy as np
@@ -65,8 +87,11 @@ def _fan(centre, ring, n, up=True):
     return f if up else f[:, ::-1]
 
 
-def prism_with_hole(size, hole_diameter, hole_depth, segments=32):
+def prism_with_hole(size, hole_diameter, hole_depth, segments=32, offset=0.0):
     """Foam prism: box ``size`` (3,) [m] with its top at z = 0, blind hole on the z axis.
+
+    ``offset`` [m] >= 0 grows the solid horizontally (burr model): the box's x and y sides move
+    out by it and the hole's radius shrinks by it; the top, bottom and hole bottom stay.
 
     ``segments`` (multiple of 8) sets the hole's polygon. The top face joins the hole's mouth to
     the box edge: mouth direction k maps to the point of the rectangle found by projecting it
@@ -74,13 +99,16 @@ def prism_with_hole(size, hole_diameter, hole_depth, segments=32):
     3n/8, ...) and every edge is shared by exactly two faces.
     """
     sx, sy, sz = (float(v) for v in size)
-    r = hole_diameter / 2.0
+    sx, sy = sx + 2.0 * offset, sy + 2.0 * offset
+    r = hole_diameter / 2.0 - offset
+    if offset < 0.0:
+        raise MeshError(f"prism offset = {offset} m: must be >= 0")
     if segments % 8 or segments < 8:
         raise MeshError(f"prism segments = {segments}: must be a multiple of 8")
     if not (0.0 < r < min(sx, sy) / 4.0 and 0.0 < hole_depth < sz):
         raise MeshError(
-            f"prism hole (diameter {hole_diameter} m, depth {hole_depth} m) must fit well inside "
-            f"size {list(size)} m"
+            f"prism hole (diameter {hole_diameter} m, depth {hole_depth} m, minus the burr "
+            f"offset {offset} m per side) must stay open and fit well inside size {list(size)} m"
         )
     n = segments
     a = 2.0 * np.pi * np.arange(n) / n
@@ -107,49 +135,89 @@ def prism_with_hole(size, hole_diameter, hole_depth, segments=32):
     return TriangleMesh(V, np.concatenate(faces), "prism")
 
 
-def funnel_guide(height, hole_diameter, outer_radius, funnel_depth, neck, segments=64):
+def funnel_guide(
+    height, hole_diameter, outer_radius, funnel_depth, neck, segments=64, offset=0.0, bottom=None
+):
     """Virtual guide: solid of revolution about the z axis (all lengths in m).
 
     Profile (r, z): hole bottom (r_h, height) -> rim bottom (R, height) -> rim top
     (R, height + funnel_depth) -> funnel bottom (r_h, height + neck) -> hole bottom.
+    ``offset`` >= 0 (burr model) moves every inner surface (hole, cone) towards the axis and
+    the outer wall away from it by ``offset``; the rim's edge becomes a flat ring 2 offset wide.
+    ``bottom`` (z, <= height; None: height) sweeps the solid down to it (the burr's shaft).
     """
-    r_h = hole_diameter / 2.0
+    r_h = hole_diameter / 2.0 - offset
+    bottom = height if bottom is None else float(bottom)
+    if offset < 0.0 or bottom > height:
+        raise MeshError(f"guide offset = {offset} m must be >= 0, bottom = {bottom} <= {height}")
     if not (0.0 < r_h < outer_radius and 0.0 < neck < funnel_depth and height > 0.0):
         raise MeshError(
-            f"guide: need 0 < hole radius {r_h} < outer_radius {outer_radius}, "
-            f"0 < neck {neck} < funnel_depth {funnel_depth} and height {height} > 0 (m)"
+            f"guide: need 0 < hole radius {r_h} (minus the burr offset {offset}) < outer_radius "
+            f"{outer_radius}, 0 < neck {neck} < funnel_depth {funnel_depth} and height "
+            f"{height} > 0 (m)"
         )
-    n = segments
-    profile = [
-        (r_h, height),
-        (outer_radius, height),
-        (outer_radius, height + funnel_depth),
-        (r_h, height + neck),
-    ]
+    n, top = segments, height + funnel_depth
+    profile = [(r_h, bottom), (outer_radius + offset, bottom), (outer_radius + offset, top)]
+    if offset > 0.0:
+        profile.append((outer_radius - offset, top))
+    profile.append((r_h, height + neck))
     V = np.vstack([_ring(r, z, n) for r, z in profile])
-    hole_bottom, rim_bottom, rim_top, funnel_bottom = 0, n, 2 * n, 3 * n
+    hole_bottom, rim_bottom, rim_top = 0, n, 2 * n
+    rim_inner, funnel_bottom = (len(profile) - 2) * n, (len(profile) - 1) * n
     faces = [
-        _annulus(hole_bottom, rim_bottom, n, up=False),  # bottom face, 20 mm above the prism
+        _annulus(hole_bottom, rim_bottom, n, up=False),  # bottom: 20 mm up (haptic: swept down)
         _wall(rim_bottom, rim_top, n, outward=True),
-        _annulus(funnel_bottom, rim_top, n, up=True),  # funnel: normal up, towards the axis
+        _annulus(funnel_bottom, rim_inner, n, up=True),  # funnel: normal up, towards the axis
         _wall(hole_bottom, funnel_bottom, n, outward=False),  # through-hole faces the axis
     ]
+    if offset > 0.0:
+        faces.append(_annulus(rim_inner, rim_top, n, up=True))  # the rim's flat ring
     return TriangleMesh(V, np.concatenate(faces), "guide")
 
 
 PRISM_KEYS = ("size", "hole_diameter", "hole_depth", "segments")
 GUIDE_KEYS = ("height", "hole_diameter", "outer_radius", "funnel_depth", "neck", "segments")
+BURR_KEYS = ("clearance",)
+SECTIONS = {"prism": PRISM_KEYS, "guide": GUIDE_KEYS, "burr": BURR_KEYS}
 
 
-def meshes_from_config(config):
-    """(prism, guide) TriangleMesh from the dict of config/scene.yaml (every key required)."""
-    for part, keys in (("prism", PRISM_KEYS), ("guide", GUIDE_KEYS)):
+def burr_offset(burr_diameter, clearance):
+    """Haptic offset [m] of the solids: burr radius - clearance (both m, see module doc)."""
+    if not (np.isfinite(burr_diameter) and 0.0 < burr_diameter <= 0.05):
+        raise MeshError(f"burr diameter = {burr_diameter} m: allowed range (0, 0.05]")
+    if not (np.isfinite(clearance) and 0.0 <= clearance <= burr_diameter / 2.0):
+        raise MeshError(
+            f"burr clearance = {clearance} m: allowed range [0, burr radius {burr_diameter / 2}]"
+        )
+    return burr_diameter / 2.0 - clearance
+
+
+def meshes_from_config(config, burr_diameter=None):
+    """Meshes from the dict of config/scene.yaml (every key required).
+
+    Without ``burr_diameter``: the real solids (prism, guide). With it [m]: the haptic solids
+    offset by the burr model, named prism_haptic and guide_haptic.
+    """
+    for part, keys in SECTIONS.items():
         given = set(config.get(part, {}))
         if given != set(keys):
             raise MeshError(
                 f"scene config '{part}': keys {sorted(given)}, expected exactly {sorted(keys)}"
             )
-    extra = set(config) - {"prism", "guide"}
+    extra = set(config) - set(SECTIONS)
     if extra:
         raise MeshError(f"scene config: unknown sections {sorted(extra)}")
-    return prism_with_hole(**config["prism"]), funnel_guide(**config["guide"])
+    if burr_diameter is None:
+        return prism_with_hole(**config["prism"]), funnel_guide(**config["guide"])
+    offset = burr_offset(burr_diameter, config["burr"]["clearance"])
+    p, g = config["prism"], config["guide"]
+    column = min(p["hole_diameter"], g["hole_diameter"]) / 2.0 - offset  # play of the axis
+    # the prism's hole polygon circumscribes the column's (+1 um) and hides in the swept guide
+    hole = column / np.cos(np.pi / p["segments"]) + 1e-6
+    prism = prism_with_hole(**{**p, "hole_diameter": 2.0 * (hole + offset)}, offset=offset)
+    bottom = -(p["hole_depth"] + p["size"][2]) / 2.0  # inside the prism, below the hole
+    guide = funnel_guide(
+        **{**g, "hole_diameter": 2.0 * (column + offset)}, offset=offset, bottom=bottom
+    )
+    prism.name, guide.name = "prism_haptic", "guide_haptic"
+    return prism, guide

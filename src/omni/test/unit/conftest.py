@@ -1,11 +1,11 @@
-"""The thesis scene registered with the default mapping, shared by the rendering tests."""
+"""The thesis scene (haptic meshes of the burr model) registered with the default mapping."""
 
 import numpy as np
 import pytest
 
 from kuka.mapping import HapticToToolMapping
 from omni.device import SIGMA7
-from omni.mesh_generator import funnel_guide, prism_with_hole
+from omni.mesh_generator import burr_offset, meshes_from_config
 from omni.scene import build_scene, work_area_to_haptic
 
 WS_CENTER = np.array([0.655, -0.226, 0.0889])
@@ -13,17 +13,28 @@ CENTER_LINE = [0.95, -0.31, 0.0]
 SCALING = 0.8
 HOLE_DEPTH = 0.010
 GUIDE_HEIGHT = 0.020
+BURR_DIAMETER = 0.005  # kuka_params_rt.yaml tool_thickness
+CLEARANCE = 0.0003  # scene.yaml burr.clearance: the C-space hole radius
+OFFSET = burr_offset(BURR_DIAMETER, CLEARANCE)  # 2.2 mm
+SCENE_CONFIG = {
+    "prism": {"size": [0.12, 0.12, 0.04], "hole_diameter": 0.005, "hole_depth": HOLE_DEPTH,
+              "segments": 32},
+    "guide": {"height": GUIDE_HEIGHT, "hole_diameter": 0.005, "outer_radius": 0.06,
+              "funnel_depth": 0.025, "neck": 0.003, "segments": 64},
+    "burr": {"clearance": CLEARANCE},
+}  # fmt: skip
 
 
 class Scene:
     """Scene plus the W -> haptic map, so tests speak in work-area millimetres."""
 
-    def __init__(self, use_grid=True):
+    def __init__(self, use_grid=True, burr=True):
+        """``burr``: the haptic meshes of the burr model (else the real solids, a point tip)."""
         self.mapping = HapticToToolMapping(
             CENTER_LINE, WS_CENTER + np.array([0, 0, 0.015]), SCALING
         )
-        self.prism = prism_with_hole((0.12, 0.12, 0.04), 0.005, HOLE_DEPTH)
-        self.guide = funnel_guide(GUIDE_HEIGHT, 0.005, 0.06, 0.025, 0.003)
+        burr_diameter = BURR_DIAMETER if burr else None
+        self.prism, self.guide = meshes_from_config(SCENE_CONFIG, burr_diameter)
         self.scene = build_scene(
             self.prism,
             self.guide,

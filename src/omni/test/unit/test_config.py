@@ -3,9 +3,11 @@
 from dataclasses import fields
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
+from kuka.config import CONFIG_FILE, load_config
 from omni.config import ConfigError, OmniConfig
 from omni.mesh import read_stl
 from omni.mesh_generator import meshes_from_config
@@ -33,13 +35,16 @@ def test_unknown_and_bad_parameters_are_named():
 
 
 def test_committed_meshes_are_the_generated_ones_and_watertight():
-    """meshes/*.stl must be what generate_meshes.py makes from config/scene.yaml."""
+    """meshes/*.stl must be what generate_meshes.py makes from config/scene.yaml and the burr
+    diameter (kuka_params_rt.yaml tool_thickness): the real and the haptic solids."""
     config = yaml.safe_load((PACKAGE / "config" / "scene.yaml").read_text())
-    for generated in meshes_from_config(config):
+    burr = load_config(CONFIG_FILE).tool_thickness
+    for generated in [*meshes_from_config(config), *meshes_from_config(config, burr)]:
         committed = read_stl(PACKAGE / "meshes" / f"{generated.name}.stl")
         committed.check_watertight()
         assert len(committed.faces) == len(generated.faces)
         assert committed.volume() == pytest.approx(generated.volume(), rel=1e-5)
+        np.testing.assert_allclose(committed.triangles, generated.triangles, atol=1e-6)
 
 
 def test_scene_config_keys_are_all_required():

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from conftest import Scene
+from conftest import CLEARANCE, Scene
 
 from omni.controller import HapticController
 from omni.device import SIGMA7, DeviceError
@@ -85,8 +85,10 @@ def test_scene_forces_only_in_main_loop():
     device = SimulatedSigma7(dt=0.001)
     device.open()
     c = HapticController(world.scene, SIGMA7)
-    device.reset(world.h([0.01, 0.0, 0.019]))  # just under the guide's bottom face
-    device.set_hand_force(world.up * 5.0)  # the hand pushes up into the guide
+    # at the home pose the burr's shaft is in the guide's hole: the tip is held in its column
+    side = world.A @ [1.0, 0.0, 0.0] / np.linalg.norm(world.A @ [1.0, 0.0, 0.0])
+    device.reset(world.h([0.0, 0.0, 0.015]))
+    device.set_hand_force(side * 5.0)  # the hand pushes sideways (work-area x)
     run(c, device, 300)
     x, v = device.get_position(), device.get_linear_velocity()
     np.testing.assert_allclose(c.step(x, v, [False]), homing_force(x, v, [0, 0, 0], 500.0, 30.0))
@@ -97,12 +99,12 @@ def test_scene_forces_only_in_main_loop():
     device.set_buttons(0)
     run(c, device, 1, robot_home=True)
     device.set_buttons(1)
-    device.reset(world.h([0.01, 0.0, 0.019]))
+    device.reset(world.h([0.0, 0.0, 0.015]))
     run(c, device, 300, robot_home=True)
     assert c.machine.state == MAIN_LOOP
-    assert world.scene.renderer.contact_objects() == [1]  # the guide holds the tool down
-    # 5 N on a 4000 N/m wall: 1.25 mm on the handle, 1 mm in the work area
-    assert world.w(device.get_position())[2] == pytest.approx(0.021, abs=2e-4)
+    assert world.scene.renderer.contact_objects() == [1]  # the guide's column holds the tool
+    # 5 N on a 4000 N/m wall: 1.25 mm on the handle, 1 mm in the work area, past the column
+    assert world.w(device.get_position())[0] == pytest.approx(CLEARANCE + 0.001, abs=2e-4)
 
 
 def test_feedback_off_removes_guide_and_prism_forces_and_keeps_viscosity():
@@ -111,11 +113,12 @@ def test_feedback_off_removes_guide_and_prism_forces_and_keeps_viscosity():
     device.open()
     c = HapticController(world.scene, SIGMA7)
     c.machine.state = MAIN_LOOP
-    start = world.h([0.01, 0.0, 0.019])
+    start = world.h([0.0, 0.0, 0.015])  # home: in the guide's column
     world.scene.reset(start)
-    inside = world.h([0.01, 0.0, 0.022])  # 2 mm into the guide from below
+    inside = world.h([CLEARANCE + 0.002, 0.0, 0.015])  # 2 mm into the column's wall
+    side = world.A @ [1.0, 0.0, 0.0] / np.linalg.norm(world.A @ [1.0, 0.0, 0.0])
     f_on = c.step(inside, np.zeros(3), [False])
-    assert f_on @ -world.up > 5.0
+    assert f_on @ -side > 5.0
     c.set_feedback(False)
     f_off = c.step(inside, np.zeros(3), [False])
     np.testing.assert_array_equal(f_off, 0.0)
@@ -123,7 +126,7 @@ def test_feedback_off_removes_guide_and_prism_forces_and_keeps_viscosity():
     np.testing.assert_allclose(c.step(inside, v, [False]), -5.0 * v)
     c.set_feedback(True)
     c.step(start, np.zeros(3), [False])
-    assert c.step(inside, np.zeros(3), [False]) @ -world.up > 5.0
+    assert c.step(inside, np.zeros(3), [False]) @ -side > 5.0
 
 
 def test_simulated_device_stays_in_its_workspace_and_clamps_force():

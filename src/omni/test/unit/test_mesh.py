@@ -79,3 +79,35 @@ def test_bad_generator_parameters_name_themselves():
 def test_missing_file_is_a_mesh_error(tmp_path):
     with pytest.raises(MeshError, match="nothing.stl"):
         read_stl(tmp_path / "nothing.stl")
+
+
+def test_burr_model_shrinks_the_holes_to_the_clearance_and_sweeps_the_guide_down():
+    """Haptic meshes of a 5 mm burr with 0.3 mm clearance: the axis has 0.3 mm of play."""
+    from conftest import BURR_DIAMETER, CLEARANCE, OFFSET, SCENE_CONFIG
+
+    from omni.mesh_generator import meshes_from_config
+
+    prism, guide = meshes_from_config(SCENE_CONFIG, BURR_DIAMETER)
+    assert (prism.name, guide.name) == ("prism_haptic", "guide_haptic")
+    for m in (prism, guide):
+        m.check_watertight()
+    r = np.hypot(guide.vertices[:, 0], guide.vertices[:, 1])
+    assert r.min() == pytest.approx(CLEARANCE)  # the column the guide leaves the axis
+    assert r.max() == pytest.approx(0.06 + OFFSET)  # outer wall grown by the offset
+    assert guide.vertices[:, 2].min() < -0.010  # swept down past the hole's bottom (shaft)
+    assert guide.vertices[:, 2].max() == pytest.approx(0.045)  # the rim stays
+    rp = np.hypot(prism.vertices[:, 0], prism.vertices[:, 1])
+    hole = rp[(rp > 0.0) & (rp < 0.001)].min()  # its polygon circumscribes the column
+    assert CLEARANCE < hole * np.cos(np.pi / 32) < CLEARANCE + 2e-6
+    np.testing.assert_allclose(np.ptp(prism.vertices, axis=0), [0.12 + 2 * OFFSET] * 2 + [0.04])
+
+
+def test_burr_larger_than_hole_plus_clearance_is_refused():
+    from conftest import SCENE_CONFIG
+
+    from omni.mesh_generator import burr_offset, meshes_from_config
+
+    with pytest.raises(MeshError, match="clearance"):
+        burr_offset(0.005, 0.003)
+    with pytest.raises(MeshError, match="hole"):
+        meshes_from_config(SCENE_CONFIG, 0.0062)  # offset 2.8 mm > the 2.5 mm hole radius

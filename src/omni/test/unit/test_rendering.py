@@ -2,11 +2,13 @@
 
 Positions are written in the work-area frame W (m, origin at the hole mouth, z up) and mapped
 to sigma7_base with the scene's registration; a penetration of d in W is d / 0.8 on the handle.
+The scene is the burr model's (haptic meshes): the burr's axis has CLEARANCE (0.3 mm) of play in
+one column from the funnel down to the hole's bottom; the cone is OFFSET (2.2 mm) further in.
 """
 
 import numpy as np
 import pytest
-from conftest import GUIDE_HEIGHT, HOLE_DEPTH, SCALING, Scene
+from conftest import CLEARANCE, GUIDE_HEIGHT, HOLE_DEPTH, OFFSET, SCALING, Scene
 
 from omni.device import SIGMA7
 from omni.sim_device import SimulatedSigma7
@@ -38,13 +40,14 @@ def test_force_is_clamped_to_the_device_maximum(world):
 
 
 def test_funnel_surface_pushes_along_its_normal_towards_the_axis(world):
-    # cone facets (64) from (r=2.5 mm, z=23 mm) to (r=60 mm, z=45 mm); take the middle of the
-    # first facet, whose apothem direction is at half a segment angle
+    # cone facets (64) from (r = 0.3 mm, z = 23 mm) to (r = 60 - 2.2 mm, z = 45 mm); take the
+    # middle of the first facet, whose apothem direction is at half a segment angle
     half = np.pi / 64
     radial = np.array([np.cos(half), np.sin(half), 0.0])
-    slope = np.arctan2(0.022, 0.0575 * np.cos(half))
+    r0, r1 = CLEARANCE, 0.06 - OFFSET
+    slope = np.arctan2(0.022, (r1 - r0) * np.cos(half))
     r = 0.03  # distance from the axis along the apothem
-    z_cone = GUIDE_HEIGHT + 0.003 + (r - 0.0025 * np.cos(half)) * np.tan(slope)
+    z_cone = GUIDE_HEIGHT + 0.003 + (r - r0 * np.cos(half)) * np.tan(slope)
     above, below = 0.03 * radial + [0, 0, z_cone + 0.005], 0.03 * radial + [0, 0, z_cone - 0.001]
     f = press(world, above, below)
     n_W = -np.sin(slope) * radial + [0.0, 0.0, np.cos(slope)]
@@ -55,28 +58,83 @@ def test_funnel_surface_pushes_along_its_normal_towards_the_axis(world):
     assert world.scene.renderer.contact_objects() == [1]
 
 
-def test_guide_bottom_stops_the_tool_from_below(world):
-    """From the home pose (15 mm above the hole) the tool cannot rise through the guide off-axis."""
+def test_real_guide_bottom_stops_a_point_tip_from_below():
+    """The real solids (no burr model): off-axis under the guide the tip meets its bottom face."""
+    world = Scene(burr=False)
     f = press(world, [0.01, 0.0, 0.015], [0.01, 0.0, GUIDE_HEIGHT + 0.001])
     np.testing.assert_allclose(f / np.linalg.norm(f), -world.up, atol=1e-9)
     assert np.linalg.norm(f) == pytest.approx(K * (0.001 / SCALING + EPS), rel=1e-6)
 
 
+def test_under_the_guide_the_burr_is_held_in_the_guides_column(world):
+    """Burr model: at the home pose (15 mm above the hole) the shaft is in the guide's hole."""
+    f = press(world, [0.0, 0.0, 0.015], [CLEARANCE + 0.001, 0.0, 0.015])
+    towards_axis = world.A @ [-1.0, 0.0, 0.0] / np.linalg.norm(world.A @ [-1.0, 0.0, 0.0])
+    assert f @ towards_axis == pytest.approx(np.linalg.norm(f), rel=1e-3)
+    assert np.linalg.norm(f) == pytest.approx(K * 0.001 / SCALING, rel=0.02)
+    assert world.scene.renderer.contact_objects() == [1]
+    # nor can it rise off the axis: straight up it leaves through the guide's hole
+    f = press(world, [0.0, 0.0, 0.015], [0.0, 0.0, 0.04])
+    np.testing.assert_array_equal(f, 0.0)
+
+
 def test_no_prism_force_inside_the_hole_and_the_bottom_stops_it(world):
-    f = press(world, [0.0, 0.0, 0.015], [0.0005, 0.0, -HOLE_DEPTH / 2], steps=100)
+    f = press(world, [0.0, 0.0, 0.015], [0.0002, 0.0, -HOLE_DEPTH / 2], steps=100)
     np.testing.assert_array_equal(f, 0.0)
     assert world.scene.renderer.contacts == []
     f = press(world, [0.0, 0.0, 0.015], [0.0, 0.0, -HOLE_DEPTH - 0.001], steps=100)
     np.testing.assert_allclose(f / np.linalg.norm(f), world.up, atol=1e-9)
+    assert world.scene.renderer.contact_objects() == [0]
 
 
 def test_hole_wall_pushes_towards_the_axis(world):
+    """In the hole the column's wall (0.3 mm from the axis, 64-gon, vertex on +x) holds it."""
     world.scene.reset(world.h([0.0, 0.0, -0.004]))
-    for x in np.linspace(0.0, 0.0035, 50):  # wall at r = 2.5 mm (32-gon, vertex on +x)
+    for x in np.linspace(0.0, CLEARANCE + 0.001, 50):
         f = world.scene.renderer.render(world.h([x, 0.0, -0.004]))
     towards_axis = world.A @ [-1.0, 0.0, 0.0]
-    assert f @ towards_axis / np.linalg.norm(towards_axis) == pytest.approx(np.linalg.norm(f))
-    assert np.linalg.norm(f) > 0.9 * K * 0.001 / SCALING
+    assert f @ towards_axis / np.linalg.norm(towards_axis) == pytest.approx(
+        np.linalg.norm(f), rel=1e-3
+    )
+    assert np.linalg.norm(f) == pytest.approx(K * 0.001 / SCALING, rel=0.02)
+
+
+def radius(world, p_h):
+    p = world.w(p_h)
+    return float(np.hypot(p[0], p[1]))
+
+
+@pytest.mark.parametrize("angle", [0.0, 0.3, 2.0])
+def test_no_pop_through_striking_the_thin_hole_wall_at_half_a_metre_per_second(world, angle):
+    """The hand strikes the column's wall at 0.5 m/s and goes 5 mm past it: the proxy stays
+    in the column, within 0.1 mm of its wall."""
+    d = np.array([np.cos(angle), np.sin(angle), 0.0])
+    for z in (-0.005, 0.01):  # in the prism's hole and under the guide
+        world.scene.reset(world.h([0.0, 0.0, z]))
+        step_W = 0.5e-3 * SCALING
+        for i in range(int(0.005 / step_W)):
+            f = world.scene.renderer.render(world.h([0.0, 0.0, z] + i * step_W * d))
+            assert radius(world, world.scene.proxy) <= CLEARANCE
+        assert radius(world, world.scene.proxy) > CLEARANCE - 1e-4
+        assert np.linalg.norm(f) == pytest.approx(SIGMA7.max_force)
+
+
+def test_no_pop_through_sliding_down_the_thin_hole_at_half_a_metre_per_second(world):
+    """Pressed 1 mm into the column's wall and moving along it at 0.5 m/s (handle), from the
+    guide's neck down to the hole's bottom and back up: the proxy never leaves the column."""
+    x = CLEARANCE + 0.001
+    world.scene.reset(world.h([0.0, 0.0, 0.0225]))
+    world.scene.renderer.render(world.h([x, 0.0, 0.0225]))
+    step_W = 0.5e-3 * SCALING
+    heights = np.arange(0.0225, -HOLE_DEPTH - 0.002, -step_W)
+    for z in [*heights, *heights[::-1]]:
+        world.scene.renderer.render(world.h([x, 0.0, z]))
+        p = world.w(world.scene.proxy)
+        assert radius(world, world.scene.proxy) <= CLEARANCE
+        assert p[2] >= -HOLE_DEPTH
+        if z > -HOLE_DEPTH:  # on the wall, within 0.1 mm of it
+            assert radius(world, world.scene.proxy) > CLEARANCE - 1e-4
+    assert world.w(world.scene.proxy)[2] > GUIDE_HEIGHT  # back up in the guide's hole
 
 
 @pytest.mark.parametrize("direction", [[1.0, 0.0], [0.6, 0.8], [-0.3, 1.0]])
@@ -141,7 +199,7 @@ def test_funnel_guides_a_descending_tool_onto_the_axis_and_into_the_hole():
     device.reset(world.h([0.025, -0.012, 0.05]))  # above the funnel, 28 mm off the axis
     peak = simulate(world, device, 3.0, hand_force_W=[0.0, 0.0, -2.0])
     p = world.w(device.get_position())
-    assert np.hypot(p[0], p[1]) < 0.0025  # inside the hole's radius
+    assert np.hypot(p[0], p[1]) < CLEARANCE + 1e-4  # in the column (2 N / 4000 N/m: 0.04 mm)
     assert p[2] < -0.5 * HOLE_DEPTH  # down in the prism's hole, not stopped by the guide
     assert peak <= SIGMA7.max_force
 
