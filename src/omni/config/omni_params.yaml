@@ -9,17 +9,25 @@ pose_decimation: 1         # publish /HapticDev/pose every N haptic steps (1: 1 
 force_decimation: 10       # publish /HapticDev/force every N haptic steps
 state_rate: 20.0           # Hz, /HapticDev/state
 marker_rate: 30.0          # Hz, /omni/markers and the sigma7_handle tf
-# Registration with the robot's work area (the full-system launch sets these from the kuka
-# config): centre line and scaling of Appendix C, workspace centre T_KUKA^WS (iiwa_link_0, m),
-# home offset of Appendix B (tool tip above the workspace centre at the home pose).
+# Registration with the robot's work area (omni.registration). centre line and scaling of
+# Appendix C: from kuka_config when it is set (one source of truth), else these two.
 center_line: [0.95, -0.31, 0.0]
 scaling_factor: 0.8
+kuka_config: ""            # path of src/kuka/config/kuka_params_rt.yaml ("": the two above)
+# registration: params = ws_center (T_KUKA^WS, iiwa_link_0, m) and the mapping's anchor
+# ws_center + home_offset up (Appendix B) from here; topic = wait for the latched
+# /kuka/ws_center and /kuka/home_pose (anchor = the robot's home tool tip) before the scene.
+registration: params       # params | topic
+registration_timeout: 60.0 # s, wait for the two latched topics (registration: topic)
 ws_center: [0.655, -0.226, 0.0889]
 home_offset: 0.015
 # Meshes in the work-area frame (m; origin at the hole mouth, z up, x along the centre line),
 # relative to the omni package or absolute; any closed outward-wound STL can replace them.
+# The real solids are drawn in rviz; the haptic ones (burr model, generate_meshes.py) rendered.
 prism_mesh: meshes/prism.stl
 guide_mesh: meshes/guide.stl
+prism_haptic_mesh: meshes/prism_haptic.stl
+guide_haptic_mesh: meshes/guide_haptic.stl
 prism_stiffness: 60000.0   # N/m, thesis: 15 x the device maximum; clamped to 4000 (see docs)
 guide_stiffness: 4000.0    # N/m
 viscosity: 5.0             # N s/m, viscous sphere

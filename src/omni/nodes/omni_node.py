@@ -5,8 +5,10 @@ and publishes the handle pose; timers publish the state, rviz markers and tf.
 
 Publishes /HapticDev/pose (PoseStamped, sigma7_base), /HapticDev/force (WrenchStamped),
 /HapticDev/state (teleop_msgs/HapticState), /omni/markers (MarkerArray, chai3d_world; the
-static prism/guide/sphere on latched /omni/scene_markers), tf chai3d_world -> sigma7_base
-(static) and sigma7_base -> sigma7_handle. Subscribes /kuka/at_home (std_msgs/Bool), and with
+static prism/guide/sphere on latched /omni/scene_markers, real geometry), tf sigma7_base ->
+chai3d_world (static; the robot side publishes iiwa_link_0 -> sigma7_base) and sigma7_base ->
+sigma7_handle. With ~registration topic it first waits for the latched /kuka/ws_center and
+/kuka/home_pose (PoseStamped, iiwa_link_0). Subscribes /kuka/at_home (std_msgs/Bool), and with
 the simulated device /HapticDev/sim_hand (PoseStamped: hand position held through the hand
 impedance; all-zero quaternion releases) and /HapticDev/sim_buttons (std_msgs/Int32 bitmask,
 bit 0 = button 1). Service /omni/set_feedback (std_srvs/SetBool).
@@ -16,6 +18,7 @@ import sys
 import threading
 from pathlib import Path
 
+import numpy as np
 import rospkg
 import rospy
 import tf2_ros
@@ -24,7 +27,9 @@ from std_msgs.msg import Bool, Int32
 from std_srvs.srv import SetBool, SetBoolResponse
 from visualization_msgs.msg import MarkerArray
 
-from kuka.mapping import HapticToToolMapping, MappingError
+from kuka.config import ConfigError as KukaConfigError
+from kuka.config import load_config
+from kuka.mapping import MappingError
 from omni import conversions as cv
 from omni.config import ConfigError, OmniConfig
 from omni.controller import HapticController
@@ -33,17 +38,51 @@ from omni.effects import GainError, clamp_gain
 from omni.fd_device import ForceDimensionDevice
 from omni.haptic_loop import HapticLoop
 from omni.mesh import MeshError, read_stl
+from omni.registration import RegistrationError, resolve_registration
 from omni.scene import build_scene, work_area_to_haptic
 from omni.sim_device import SimulatedSigma7
 from omni.state_machine import STATE_NAMES
 from teleop_msgs.msg import HapticState
 
-BASE, HANDLE, WORLD = "sigma7_base", "sigma7_handle", "chai3d_world"
+BASE, HANDLE, WORLD, ROBOT = "sigma7_base", "sigma7_handle", "chai3d_world", "iiwa_link_0"
+
+
+def read_registration(cfg):
+    """The scene's registration: kuka_config and, with registration topic, the latched topics."""
+    kuka = load_config(cfg.kuka_config) if cfg.kuka_config else None
+    ws_center = home = None
+    if cfg.registration == "topic":
+        rospy.loginfo(
+            "omni: registration from the running system: waiting up to %.0f s for the latched "
+            "/kuka/ws_center and /kuka/home_pose",
+            cfg.registration_timeout,
+        )
+        msgs = []
+        for topic in ("/kuka/ws_center", "/kuka/home_pose"):
+            try:
+                msgs.append(rospy.wait_for_message(topic, PoseStamped, cfg.registration_timeout))
+            except rospy.ROSException as exc:
+                raise RegistrationError(
+                    f"no {topic} within ~registration_timeout = {cfg.registration_timeout} s "
+                    "(is the kuka side running?)"
+                ) from exc
+        ws_center = cv.position_in_frame(msgs[0], ROBOT, "/kuka/ws_center")
+        home = cv.position_in_frame(msgs[1], ROBOT, "/kuka/home_pose")
+    reg = resolve_registration(cfg, kuka, ws_center, home)
+    rospy.loginfo(
+        "omni: registration: %s: center_line %s, scaling %.3f, ws_center %s m, anchor %s m",
+        reg.source,
+        np.round(reg.center_line, 4).tolist(),
+        reg.scaling_factor,
+        np.round(reg.ws_center, 5).tolist(),
+        np.round(reg.anchor, 5).tolist(),
+    )
+    return reg
 
 
 class OmniNode:
-    def __init__(self, cfg, package_dir):
-        self.cfg = cfg
+    def __init__(self, cfg, package_dir, reg):
+        self.cfg, self.reg = cfg, reg
         spec = SIGMA7
         notes = []
         stiffness = [
@@ -51,24 +90,25 @@ class OmniNode:
             clamp_gain("guide_stiffness", cfg.guide_stiffness, spec.max_stiffness, notes),
         ]
         viscosity = clamp_gain("viscosity", cfg.viscosity, spec.max_damping, notes)
-        mapping = HapticToToolMapping(cfg.center_line, cfg.anchor, cfg.scaling_factor)
-        prism = read_stl(cfg.mesh_path("prism_mesh", package_dir), "prism")
-        guide = read_stl(cfg.mesh_path("guide_mesh", package_dir), "guide")
-        for mesh in (prism, guide):
-            mesh.check_watertight()
+        mapping = reg.mapping()
+        meshes = {}
+        for name in ("prism", "guide", "prism_haptic", "guide_haptic"):
+            meshes[name] = read_stl(cfg.mesh_path(f"{name}_mesh", package_dir), name)
+            meshes[name].check_watertight()
         self.scene = build_scene(
-            prism,
-            guide,
+            meshes["prism_haptic"],
+            meshes["guide_haptic"],
             mapping,
-            cfg.ws_center,
-            cfg.center_line,
+            reg.ws_center,
+            reg.center_line,
             stiffness,
             viscosity,
             cfg.viscous_radius,
             spec.max_force,
         )
-        A, self.hole = work_area_to_haptic(mapping, cfg.ws_center, cfg.center_line)
+        A, self.hole = work_area_to_haptic(mapping, reg.ws_center, reg.center_line)
         self.up = A[:, 2] / (A[:, 2] @ A[:, 2]) ** 0.5
+        self.real = [meshes[n].transformed(A, self.hole) for n in ("prism", "guide")]
         self.controller = HapticController(
             self.scene, spec, cfg.homing_stiffness, cfg.homing_damping, feedback=cfg.haptic_feedback
         )
@@ -110,7 +150,7 @@ class OmniNode:
         self.pub_state = rospy.Publisher("/HapticDev/state", HapticState, queue_size=5)
         self.pub_markers = rospy.Publisher("/omni/markers", MarkerArray, queue_size=2)
         pub_scene = rospy.Publisher("/omni/scene_markers", MarkerArray, queue_size=1, latch=True)
-        prism, guide = self.scene.meshes
+        prism, guide = self.real  # the real solids; the haptic ones are grown by the burr
         v = self.scene.viscous
         pub_scene.publish(
             MarkerArray(
@@ -124,14 +164,16 @@ class OmniNode:
             )
         )
         self.drill = cv.drill_marker(
-            "drill", 0, 0.03 / self.cfg.scaling_factor, 0.004, (0.8, 0.8, 0.8, 1.0)
+            "drill", 0, 0.03 / self.reg.scaling_factor, 0.004, (0.8, 0.8, 0.8, 1.0)
         )
         self.proxy = cv.sphere_marker("proxy", 1, [0, 0, 0], 0.002, (1.0, 0.2, 0.2, 1.0))
         self.arrow = cv.arrow_marker("force", 2, (1.0, 1.0, 0.0, 1.0))
         self.tf = tf2_ros.TransformBroadcaster()
         self.static_tf = tf2_ros.StaticTransformBroadcaster()
+        # T = diag(1, -1, -1) is its own inverse: sigma7_base is chai3d_world's parent, because
+        # the robot side makes sigma7_base a child of iiwa_link_0 (one tf tree, Appendix A)
         self.static_tf.sendTransform(
-            cv.static_transform(rospy.Time.now(), WORLD, BASE, (0.0, 0.0, 0.0), cv.Q_CHAI3D_HAPTIC)
+            cv.static_transform(rospy.Time.now(), BASE, WORLD, (0.0, 0.0, 0.0), cv.Q_CHAI3D_HAPTIC)
         )
 
     def _wire(self):
@@ -223,8 +265,17 @@ def main():
     package_dir = Path(rospkg.RosPack().get_path("omni"))
     try:
         cfg = OmniConfig.from_dict(rospy.get_param("~", {}), package_dir)
-        node = OmniNode(cfg, package_dir)
-    except (ConfigError, MappingError, MeshError, DeviceError, GainError, ValueError) as exc:
+        node = OmniNode(cfg, package_dir, read_registration(cfg))
+    except (
+        ConfigError,
+        KukaConfigError,
+        RegistrationError,
+        MappingError,
+        MeshError,
+        DeviceError,
+        GainError,
+        ValueError,
+    ) as exc:
         rospy.logfatal("omni_node: %s", exc)
         sys.exit(1)
     rospy.on_shutdown(node.shutdown)

@@ -8,6 +8,8 @@ import unittest
 import numpy as np
 import rospy
 import rostest
+import tf2_ros
+import yaml
 from geometry_msgs.msg import PoseStamped, WrenchStamped
 from std_msgs.msg import Bool, Int32
 from std_srvs.srv import SetBool
@@ -114,6 +116,21 @@ class OmniNodeTest(unittest.TestCase):
         )
         self.assertTrue(self.set_feedback(True).success)
         self.wait_for(lambda: self.state.feedback_enabled, "feedback back on")
+
+    def test_4_tf_chai3d_world_is_a_child_of_sigma7_base(self):
+        """One tf tree (Appendix A): the robot side will publish iiwa_link_0 -> sigma7_base."""
+        buffer = tf2_ros.Buffer()
+        tf2_ros.TransformListener(buffer)
+        t = buffer.lookup_transform(
+            "sigma7_base", "chai3d_world", rospy.Time(0), rospy.Duration(TIMEOUT)
+        )
+        q = t.transform.rotation
+        np.testing.assert_allclose([q.x, q.y, q.z, q.w], [1.0, 0.0, 0.0, 0.0], atol=1e-12)
+        frames = yaml.safe_load(buffer.all_frames_as_yaml())
+        self.assertEqual(frames["chai3d_world"]["parent"], "sigma7_base")
+        self.assertNotIn(
+            "sigma7_base", [f for f, v in frames.items() if v["parent"] == "chai3d_world"]
+        )
 
 
 if __name__ == "__main__":

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 DEVICES = ("sim", "forcedimension")
+REGISTRATIONS = ("params", "topic")
 
 
 class ConfigError(ValueError):
@@ -31,8 +32,13 @@ class OmniConfig:
     scaling_factor: float = 0.8
     ws_center: list = field(default_factory=lambda: [0.655, -0.226, 0.0889])  # m, iiwa_link_0
     home_offset: float = 0.015  # m, tool tip above ws_center at the home pose (Appendix B)
-    prism_mesh: str = "meshes/prism.stl"  # work-area frame, m; relative to the omni package
-    guide_mesh: str = "meshes/guide.stl"
+    registration: str = "params"  # params | topic (/kuka/ws_center, /kuka/home_pose)
+    registration_timeout: float = 60.0  # s, wait for the latched topics
+    kuka_config: str = ""  # kuka_params_rt.yaml: center_line, scaling_factor from it
+    prism_mesh: str = "meshes/prism.stl"  # real solids (rviz), work-area frame, m
+    guide_mesh: str = "meshes/guide.stl"  # (paths relative to the omni package or absolute)
+    prism_haptic_mesh: str = "meshes/prism_haptic.stl"  # burr model (rendered)
+    guide_haptic_mesh: str = "meshes/guide_haptic.stl"
     prism_stiffness: float = 60000.0  # N/m, thesis: 15 x the device maximum (clamped)
     guide_stiffness: float = 4000.0  # N/m
     viscosity: float = 5.0  # N s/m inside the viscous sphere
@@ -74,6 +80,10 @@ class OmniConfig:
             need(name, v.shape == (3,) and np.all(np.isfinite(v)), "a list of 3 finite numbers")
         need("scaling_factor", 0.0 < self.scaling_factor <= 10.0, "(0, 10]")
         need("home_offset", 0.0 <= self.home_offset <= 0.1, "[0, 0.1] m")
+        need("registration", self.registration in REGISTRATIONS, " | ".join(REGISTRATIONS))
+        need("registration_timeout", 0.0 < self.registration_timeout <= 3600.0, "(0, 3600] s")
+        ok = self.kuka_config == "" or Path(self.kuka_config).is_file()
+        need("kuka_config", ok, '"" or an existing kuka_params_rt.yaml')
         for name in (
             "prism_stiffness",
             "guide_stiffness",
@@ -88,18 +98,13 @@ class OmniConfig:
         need("viscous_radius", 0.0 < self.viscous_radius <= 1.0, "(0, 1] m")
         need("grid_cell", 0.0005 <= self.grid_cell <= 0.05, "[0.0005, 0.05] m")
         need("sim_mass", 0.01 <= self.sim_mass <= 10.0, "[0.01, 10] kg")
-        for name in ("prism_mesh", "guide_mesh"):
+        for name in ("prism_mesh", "guide_mesh", "prism_haptic_mesh", "guide_haptic_mesh"):
             path = self.mesh_path(name, package_dir)
             need(name, path.is_file(), f"an existing STL file (looked for {path})")
 
     def mesh_path(self, name, package_dir=None):
-        """Absolute path of ``prism_mesh`` / ``guide_mesh`` (relative paths: the package)."""
+        """Absolute path of a ``*_mesh`` parameter (relative paths: the package)."""
         path = Path(getattr(self, name))
         if not path.is_absolute() and package_dir is not None:
             path = Path(package_dir) / path
         return path
-
-    @property
-    def anchor(self):
-        """Tool tip at the home pose (m, iiwa_link_0): ws_center + home_offset up."""
-        return np.asarray(self.ws_center, dtype=float) + np.array([0.0, 0.0, self.home_offset])

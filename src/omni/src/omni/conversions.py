@@ -62,6 +62,14 @@ def hand_from_pose(msg):
     return np.array([p.x, p.y, p.z]), quaternion_to_rotation(q.x / n, q.y / n, q.z / n, q.w / n)
 
 
+def position_in_frame(msg, frame, what):
+    """Position (3,) [m] of a PoseStamped whose header must be ``frame`` (ValueError if not)."""
+    if msg.header.frame_id != frame:
+        raise ValueError(f"{what}: frame_id {msg.header.frame_id!r}, expected {frame!r}")
+    p = msg.pose.position
+    return np.array([p.x, p.y, p.z])
+
+
 def static_transform(stamp, parent, child, translation, quaternion):
     t = TransformStamped()
     t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, parent, child
