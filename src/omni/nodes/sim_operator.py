@@ -4,12 +4,15 @@
 Waits for the workspace centre (/kuka/ws_center, latched) and for the haptic station to be
 HOMING with the robot at home, presses button 1 (/HapticDev/sim_buttons), and once the
 station is in MAIN_LOOP moves the hand (/HapticDev/sim_hand, held through the simulated hand
-impedance, so it feels the rendered forces) through omni.operator.SimulatedOperator's plan.
-Publishes the phase on /sim_operator/phase (std_msgs/String, latched; DONE at the end).
+impedance, so it feels the rendered forces) through omni.operator.SimulatedOperator's plan,
+reading the handle on /HapticDev/pose (sigma7_base) to yield to the guide once the burr is
+through the guide's hole. Publishes the phase on /sim_operator/phase (std_msgs/String,
+latched; DONE at the end).
 
 Params: ~kuka_config (kuka_params_rt.yaml: centre line, scaling), ~rate (200 Hz), ~start_delay
 (s after MAIN_LOOP), and the OperatorParams fields (approach_height, side_offset, aim_error,
-depth, speed, drill_speed, dwell, tremor_amplitude, tremor_frequency, seed; SI units).
+guide_height, depth, speed, drill_speed, dwell, tremor_amplitude, tremor_frequency, seed; SI
+units).
 """
 
 import dataclasses
@@ -51,13 +54,19 @@ class SimOperatorNode:
     def __init__(self, params, rate, delay, config):
         self.params, self.rate, self.delay, self.config = params, rate, delay, config
         self.state = None
+        self.handle = None  # (3,) handle position in sigma7_base [m], from /HapticDev/pose
         self.hand_pub = rospy.Publisher("/HapticDev/sim_hand", PoseStamped, queue_size=1)
         self.button_pub = rospy.Publisher("/HapticDev/sim_buttons", Int32, queue_size=1)
         self.phase_pub = rospy.Publisher("/sim_operator/phase", String, queue_size=1, latch=True)
         rospy.Subscriber("/HapticDev/state", HapticState, self._on_state, queue_size=1)
+        rospy.Subscriber("/HapticDev/pose", PoseStamped, self._on_pose, queue_size=1)
 
     def _on_state(self, msg):
         self.state = msg
+
+    def _on_pose(self, msg):
+        p = msg.pose.position
+        self.handle = np.array([p.x, p.y, p.z])
 
     def _wait(self, what, predicate, timeout=600.0):
         deadline = rospy.Time.now() + rospy.Duration(timeout)
@@ -103,7 +112,8 @@ class SimOperatorNode:
             if op.phase(t) != phase:
                 phase = op.phase(t)
                 self._publish_phase(phase)
-            target = mapping.robot_to_haptic(op.target(t))
+            felt = None if self.handle is None else mapping.haptic_to_robot(self.handle)
+            target = mapping.robot_to_haptic(op.target(t, felt))
             hand.header.stamp = rospy.Time.now()
             hand.pose.position.x, hand.pose.position.y, hand.pose.position.z = target
             self.hand_pub.publish(hand)

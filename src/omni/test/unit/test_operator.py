@@ -51,3 +51,73 @@ def test_tremor_stays_within_its_amplitude():
 def test_bad_parameters_name_themselves(key, value):
     with pytest.raises(OperatorError, match=key):
         make(**{key: value})
+
+
+def test_move_away_first_rises_along_the_hole_axis_through_the_guide():
+    op = make(tremor_amplitude=0.0)
+    for t in np.linspace(0.0, op.duration, 2000):
+        p = op.target(t)
+        if p[2] < HOLE[2] + 0.020 + 0.003 and op.phase(t) == "MOVE_AWAY":  # under the funnel
+            assert np.hypot(*(p - HOLE)[:2]) < 1e-9  # on the axis, in the guide's hole
+
+
+def test_the_operator_keeps_the_lateral_position_the_guide_gave_once_through_its_hole():
+    op = make(tremor_amplitude=0.0, aim_error=0.003)
+    t_drill = next(t for t in np.arange(0, op.duration, 0.01) if op.phase(t) == "DRILL")
+    given = HOLE + [0.0001, 0.0002, 0.019]  # the handle as the guide left it, below its bottom
+    op.target(t_drill - 0.5, given + [0, 0, 0.01])  # still above the guide's bottom face
+    assert op.held is None
+    op.target(t_drill, given)
+    later = op.target(t_drill + 1.0, given)
+    np.testing.assert_allclose(later[:2], given[:2], atol=1e-12)  # straight down from there
+    assert later[2] < op.target(t_drill)[2]
+    # back at the start point beside the hole at the end: the held offset has faded out
+    end = op.target(op.duration + 1.0)
+    assert np.hypot(*(end - HOLE)[:2]) == pytest.approx(op.params.side_offset)
+
+
+def drill_task(feedback):
+    """Operator + hand impedance + SimulatedSigma7 + HapticController with the full scene (burr
+    model) at 1 kHz, in-process. Returns the deepest tool tip (3,) in iiwa_link_0 [m]."""
+    from conftest import Scene
+
+    from omni.controller import HapticController
+    from omni.device import SIGMA7
+    from omni.sim_device import SimulatedSigma7
+    from omni.state_machine import MAIN_LOOP
+
+    world = Scene()
+    mapping = world.mapping
+    op = SimulatedOperator(
+        HOLE,
+        mapping.anchor,
+        mapping.tool_rotation,
+        OperatorParams(speed=0.04, drill_speed=0.01, dwell=0.1, aim_error=0.003),
+    )
+    device = SimulatedSigma7(dt=0.001)
+    device.open()
+    controller = HapticController(world.scene, SIGMA7, feedback=feedback)
+    controller.machine.state = MAIN_LOOP
+    world.scene.reset(device.get_position())
+    deepest = mapping.anchor
+    for i in range(int((op.duration + 0.5) * 1000)):
+        tip = mapping.haptic_to_robot(device.get_position())
+        device.set_hand_position(mapping.robot_to_haptic(op.target(i * 0.001, tip)))
+        f = controller.step(device.get_position(), device.get_linear_velocity(), [False])
+        device.set_force_and_torque(f)
+        if tip[2] < deepest[2]:
+            deepest = tip
+    assert op.phase(op.duration + 0.1) == "DONE"
+    return deepest, op
+
+
+def test_with_feedback_the_guide_puts_the_burr_on_the_hole_axis_at_depth():
+    deepest, op = drill_task(feedback=True)
+    assert np.hypot(*(deepest - HOLE)[:2]) < 0.0005  # the burr model's 0.3 mm play + contact
+    assert deepest[2] == pytest.approx(HOLE[2] - op.params.depth, abs=5e-4)
+
+
+def test_without_feedback_the_aiming_error_stays_in_the_hole():
+    deepest, op = drill_task(feedback=False)
+    assert np.hypot(*(deepest - HOLE)[:2]) > 0.002  # about the 3 mm aiming error
+    assert deepest[2] == pytest.approx(HOLE[2] - op.params.depth, abs=5e-4)
