@@ -29,7 +29,7 @@ from visualization_msgs.msg import MarkerArray
 
 from kuka.config import ConfigError as KukaConfigError
 from kuka.config import load_config
-from kuka.mapping import MappingError
+from kuka.mapping import HapticToToolMapping, MappingError
 from omni import conversions as cv
 from omni.config import ConfigError, OmniConfig
 from omni.controller import HapticController
@@ -90,7 +90,7 @@ class OmniNode:
             clamp_gain("guide_stiffness", cfg.guide_stiffness, spec.max_stiffness, notes),
         ]
         viscosity = clamp_gain("viscosity", cfg.viscosity, spec.max_damping, notes)
-        mapping = reg.mapping()
+        mapping = HapticToToolMapping(reg.center_line, reg.anchor, reg.scaling_factor)
         meshes = {}
         for name in ("prism", "guide", "prism_haptic", "guide_haptic"):
             meshes[name] = read_stl(cfg.mesh_path(f"{name}_mesh", package_dir), name)

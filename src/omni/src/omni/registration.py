@@ -14,8 +14,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kuka.mapping import HapticToToolMapping
-
 SOURCES = ("params", "topic")
 
 
@@ -30,10 +28,7 @@ class Registration:
     ws_center: np.ndarray  # (3,) m, iiwa_link_0
     anchor: np.ndarray  # (3,) m, iiwa_link_0: tool tip at the home pose
     source: str  # one line for the log: where each number came from
-
-    def mapping(self):
-        """The haptic-to-tool mapping listener.py uses with the same numbers."""
-        return HapticToToolMapping(self.center_line, self.anchor, self.scaling_factor)
+    # the mapping: kuka.mapping.HapticToToolMapping(center_line, anchor, scaling_factor)
 
 
 def resolve_registration(cfg, kuka=None, ws_center=None, home_tool_tip=None):

@@ -6,10 +6,15 @@ import numpy as np
 import pytest
 
 from kuka.config import CONFIG_FILE, load_config
+from kuka.mapping import HapticToToolMapping
 from omni.config import ConfigError, OmniConfig
 from omni.registration import RegistrationError, resolve_registration
 
 PACKAGE = Path(__file__).resolve().parents[2]
+
+
+def mapping(reg):
+    return HapticToToolMapping(reg.center_line, reg.anchor, reg.scaling_factor)
 
 
 def test_params_anchor_is_ws_center_plus_home_offset_and_mapping_from_params():
@@ -17,7 +22,7 @@ def test_params_anchor_is_ws_center_plus_home_offset_and_mapping_from_params():
     reg = resolve_registration(cfg)
     np.testing.assert_allclose(reg.anchor, np.asarray(cfg.ws_center) + [0, 0, cfg.home_offset])
     np.testing.assert_allclose(reg.center_line, cfg.center_line)
-    np.testing.assert_allclose(reg.mapping().haptic_to_robot(np.zeros(3)), reg.anchor)
+    np.testing.assert_allclose(mapping(reg).haptic_to_robot(np.zeros(3)), reg.anchor)
     assert "omni_params.yaml" in reg.source
 
 
@@ -40,7 +45,7 @@ def test_topic_registration_uses_the_robots_home_tool_tip_as_anchor():
     reg = resolve_registration(cfg, None, centre, home)
     np.testing.assert_allclose(reg.anchor, home)
     np.testing.assert_allclose(reg.ws_center, centre)
-    np.testing.assert_allclose(reg.mapping().haptic_to_robot(np.zeros(3)), home)
+    np.testing.assert_allclose(mapping(reg).haptic_to_robot(np.zeros(3)), home)
     with pytest.raises(RegistrationError, match="needs /kuka/ws_center"):
         resolve_registration(cfg)
     with pytest.raises(RegistrationError, match="not above"):
