@@ -20,6 +20,7 @@
   <arg name="operator" default="false" doc="true: the simulated operator (sim_operator.py) does the task on the simulated handle"/>
   <arg name="kuka_config" default="$(find kuka)/config/kuka_params_rt.yaml" doc="kuka_params_rt.yaml (thesis Table 3)"/>
   <arg name="output_dir" default="$(optenv ROS_HOME /tmp)" doc="where computation.py writes KukaTWS.csv for this run (mm)"/>
+  <arg name="omni_required" default="true" doc="false: the system keeps running when omni_node ends (the robot's watchdog takes it home)"/>
   <arg name="publish_commands" default="false" doc="true: publish /kuka/command and /sim_iiwa/command for the latency report"/>
 
   <include file="$(find kuka)/launch/kuka.launch">
@@ -46,6 +47,7 @@
     <arg name="haptic_feedback" value="$(arg haptic_feedback)"/>
     <arg name="kuka_config" value="$(arg kuka_config)"/>
     <arg name="registration" value="topic"/>
+    <arg name="required" value="$(arg omni_required)"/>
   </include>
 
   <node if="$(arg operator)" pkg="omni" type="sim_operator.py" name="sim_operator" output="screen">

@@ -15,13 +15,16 @@ the one kuka_test.py homes to; haptic samples before the first centre are droppe
 
 import sys
 
+import numpy as np
 import rospy
-from geometry_msgs.msg import PoseStamped
+import tf2_ros
+from geometry_msgs.msg import PoseStamped, TransformStamped
 from visualization_msgs.msg import MarkerArray
 
 from kuka import conversions
 from kuka.config import CONFIG_FILE, ConfigError, load_config
 from kuka.home import HomeError
+from kuka.rotations import Rot2Quaternions
 from kuka.setup_ros import SetupError, load_teleop, setupROS
 from kuka.workspace import WorkspaceError
 from kuka.ws_center import WS_CENTER_FILE, WsCenterError
@@ -74,6 +77,7 @@ class Listener:
         self.markers_pub = rospy.Publisher(
             "/kuka/workspace_markers", MarkerArray, queue_size=1, latch=True
         )
+        self.static_tf = tf2_ros.StaticTransformBroadcaster()
         if teleop is None:
             rospy.loginfo("%s: waiting for /kuka/ws_center", rospy.get_name())
             rospy.Subscriber("/kuka/ws_center", PoseStamped, self.on_ws_center, queue_size=1)
@@ -86,6 +90,23 @@ class Listener:
     def publish_markers(self):
         lines = self.teleop.workspace.boundary_lines()
         self.markers_pub.publish(conversions.line_markers(lines, BASE, rospy.Time.now()))
+        self.publish_registration()
+
+    def publish_registration(self):
+        """Static tf iiwa_link_0 -> sigma7_base: the rigid part of Appendix A's Sigma.7 -> KUKA
+        mapping (R_HK_pos, origin at the home tool tip). Handle displacements additionally
+        scale by scaling_factor, which tf cannot express: sigma7_handle in tf shows the handle
+        unscaled about the anchor, the tool moves scaling_factor times as far."""
+        mapping = self.teleop.mapping
+        t = TransformStamped()
+        t.header.stamp, t.header.frame_id, t.child_frame_id = rospy.Time.now(), BASE, HAPTIC_FRAME
+        t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = (
+            float(v) for v in mapping.anchor
+        )
+        w, x, y, z = Rot2Quaternions(np.asarray(mapping.R_haptic_to_robot))
+        t.transform.rotation.x, t.transform.rotation.y = float(x), float(y)
+        t.transform.rotation.z, t.transform.rotation.w = float(z), float(w)
+        self.static_tf.sendTransform(t)
 
     def on_ws_center(self, msg):
         if msg.header.frame_id != BASE:
