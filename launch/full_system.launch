@@ -8,7 +8,8 @@
        doc="true: simulated iiwa (KST protocol on 127.0.0.1) and, with device:=sim and camera_driver:=sim, no hardware at all; false: the real robot at robot_ip"/>
   <arg name="robot" default="LBR7R800" doc="LBR7R800 | LBR14R820; must match `robot` in kuka_config"/>
   <arg name="robot_ip" default="" doc="robot controller address (the KST server); required when sim is false"/>
-  <arg name="port" default="30001" doc="KST server TCP port, 1..65535"/>
+  <arg name="port" default="$(eval 0 if arg('sim') else 30001)"
+       doc="KST server TCP port, 1..65535 (the real server's is 30001); with sim the default 0 lets the simulator pick a free port"/>
   <arg name="device" default="$(eval 'sim' if arg('sim') else 'forcedimension')"
        doc="haptic device: sim (simulated Sigma.7) | forcedimension (Force Dimension SDK); default follows sim"/>
   <arg name="camera_driver" default="$(eval 'sim' if arg('sim') else 'real')"
@@ -30,6 +31,7 @@
     <arg name="port" value="$(arg port)"/>
     <arg name="config" value="$(arg kuka_config)"/>
     <arg name="ws_center_source" value="topic"/>
+    <arg name="follow_main_loop" value="true"/>
     <arg name="calibration_position" value="$(eval 'config' if arg('camera_calibration') else '')"/>
     <arg name="publish_commands" value="$(arg publish_commands)"/>
   </include>

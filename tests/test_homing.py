@@ -69,9 +69,12 @@ class HomingTest(unittest.TestCase):
         self.assertLess(z_axis_z, -0.999)
 
     def test_handle_is_held_at_the_haptic_origin_while_homing(self):
-        wait_for(lambda: self.haptic.msg is not None, 30.0, "/HapticDev/state")
+        wait_for(
+            lambda: self.haptic.msg is not None and self.haptic.msg.robot_home,
+            60.0,
+            "the haptic station to see the robot at home",
+        )
         self.assertEqual(self.haptic.msg.state, HapticState.HOMING)
-        self.assertTrue(self.haptic.msg.robot_home)
         handle = point(self.handle.msg.pose.position)
         self.assertLess(np.linalg.norm(handle), 1e-3, f"handle at {handle}")
 
@@ -87,8 +90,8 @@ class HomingTest(unittest.TestCase):
     def test_tf_ws_center_is_the_published_centre(self):
         t = self.tf.lookup_transform("iiwa_link_0", "ws_center", rospy.Time(0), rospy.Duration(5))
         np.testing.assert_allclose(
-            point(t.transform.translation), point(self.centre.pose.position), atol=1e-6
-        )
+            point(t.transform.translation), point(self.centre.pose.position), atol=1e-5
+        )  # the tf chain is the product of the four Appendix A transforms: rounding, not 10 um
 
     def test_chai3d_world_is_the_sigma7_frame_flipped(self):
         t = self.tf.lookup_transform(

@@ -3,11 +3,12 @@
   <arg name="sim" default="true" doc="true: simulated iiwa (sim_iiwa.py) on 127.0.0.1; false: the real robot at robot_ip"/>
   <arg name="robot" default="LBR7R800" doc="LBR7R800 | LBR14R820 (must match robot in the config)"/>
   <arg name="robot_ip" default="" doc="robot controller address; required when sim is false"/>
-  <arg name="port" default="30001" doc="KST server port (1..65535)"/>
+  <arg name="port" default="30001" doc="KST server port (1..65535); with sim, 0 lets the simulator pick a free port"/>
   <arg name="config" default="$(find kuka)/config/kuka_params_rt.yaml" doc="kuka_params_rt.yaml"/>
   <arg name="ws_center_file" default="$(find kuka)/config/KukaTWS.csv" doc="T_KUKA^WS in mm; empty: centre of the limits"/>
   <arg name="ws_center_source" default="file" doc="file: ws_center_file at start; topic: wait for the latched /kuka/ws_center (computation.py)"/>
   <arg name="calibration_position" default="" doc="'': no calibration move; 'config': config/calibration.yaml; or '[x, y, z]' mm (tool tip in iiwa_link_0): PTP there, call /camera/calibrate, wait for /kuka/ws_center (needs ws_center_source:=topic)"/>
+  <arg name="follow_main_loop" default="false" doc="true: listener.py sends targets only while /HapticDev/state is MAIN_LOOP (the robot holds home while the haptic station homes)"/>
   <arg name="publish_commands" default="false" doc="true: kuka_test publishes /kuka/command and sim_iiwa /sim_iiwa/command (latency measurement)"/>
 
   <!-- A real run must name the robot: fail fast instead of guessing an address. -->
@@ -25,6 +26,8 @@
   <node name="kuka_test" pkg="kuka" type="kuka_test.py" output="screen" required="true">
     <param name="sim" value="$(arg sim)"/>
     <param name="port" value="$(arg port)"/>
+    <!-- with the simulator, the port it actually bound (port 0 picks a free one) -->
+    <param if="$(arg sim)" name="port_param" value="/sim_iiwa/bound_port"/>
     <param name="config" value="$(arg config)"/>
     <param name="ws_center_file" value="$(arg ws_center_file)"/>
     <param name="ws_center_source" value="$(arg ws_center_source)"/>
@@ -39,5 +42,6 @@
     <param name="config" value="$(arg config)"/>
     <param name="ws_center_file" value="$(arg ws_center_file)"/>
     <param name="ws_center_source" value="$(arg ws_center_source)"/>
+    <param name="follow_main_loop" value="$(arg follow_main_loop)"/>
   </node>
 </launch>

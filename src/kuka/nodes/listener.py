@@ -10,7 +10,10 @@ A target in a forbidden region (rule 4) is published as an error and shuts the n
 (KukaTWS.csv; empty: the centre of the configured limits), ~ws_center_source ("file": that
 file at start; "topic": wait for the latched /kuka/ws_center, PoseStamped in iiwa_link_0 [m],
 and redo setupROS on every new one, so that after a camera calibration the mapping's anchor is
-the one kuka_test.py homes to; haptic samples before the first centre are dropped).
+the one kuka_test.py homes to; haptic samples before the first centre are dropped),
+~follow_main_loop (false; true: send /Pose4kuka only while /HapticDev/state is MAIN_LOOP, so
+the robot holds its home pose while the haptic station is still HOMING, thesis 6.2.3; the
+workspace status is published on every sample either way).
 """
 
 import sys
@@ -28,7 +31,7 @@ from kuka.rotations import Rot2Quaternions
 from kuka.setup_ros import SetupError, load_teleop, setupROS
 from kuka.workspace import WorkspaceError
 from kuka.ws_center import WS_CENTER_FILE, WsCenterError
-from teleop_msgs.msg import WorkspaceStatus
+from teleop_msgs.msg import HapticState, WorkspaceStatus
 
 BASE = "iiwa_link_0"
 HAPTIC_FRAME = "sigma7_base"
@@ -52,23 +55,30 @@ def read_params():
     source = rospy.get_param("~ws_center_source", "file")
     if source not in WS_CENTER_SOURCES:
         raise ConfigError(f"~ws_center_source = {source!r}: allowed {WS_CENTER_SOURCES}")
+    follow_main_loop = rospy.get_param("~follow_main_loop", False)
+    if not isinstance(follow_main_loop, bool):
+        raise ConfigError(f"~follow_main_loop = {follow_main_loop!r}: allowed true | false")
     config = load_config(config_file)
     rospy.loginfo(
-        "%s: config %s (%s), ws_center_source %r, ws_center_file %r",
+        "%s: config %s (%s), ws_center_source %r, ws_center_file %r, follow_main_loop %s",
         rospy.get_name(),
         config_file,
         config,
         source,
         ws_file,
+        follow_main_loop,
     )
-    return config_file, config, source, ws_file
+    return config_file, config, source, ws_file, follow_main_loop
 
 
 class Listener:
-    def __init__(self, teleop, config=None):
+    def __init__(self, teleop, config=None, follow_main_loop=False):
         """teleop: a kuka.setup_ros.Teleop, or None to wait for /kuka/ws_center (then config
-        is the KukaConfig to run setupROS with)."""
+        is the KukaConfig to run setupROS with). follow_main_loop: targets only in MAIN_LOOP."""
         self.teleop = teleop
+        self.sending = not follow_main_loop
+        if follow_main_loop:
+            rospy.Subscriber("/HapticDev/state", HapticState, self.on_haptic_state, queue_size=1)
         self.config = config
         self.failed = None
         self.pose_pub = rospy.Publisher("/Pose4kuka", PoseStamped, queue_size=1)
@@ -125,6 +135,17 @@ class Listener:
         log_teleop(teleop, "/kuka/ws_center")
         self.publish_markers()
 
+    def on_haptic_state(self, msg):
+        sending = msg.state == HapticState.MAIN_LOOP
+        if sending != self.sending:
+            rospy.loginfo(
+                "%s: haptic %s: targets %s",
+                rospy.get_name(),
+                msg.state_name,
+                "on" if sending else "held",
+            )
+        self.sending = sending
+
     def on_haptic_pose(self, msg):
         teleop = self.teleop  # one Teleop for the whole sample
         if teleop is None:
@@ -153,7 +174,8 @@ class Listener:
         T[:3, 3] = constrained.position
         out = PoseStamped(pose=conversions.matrix_to_pose(T))
         out.header.stamp, out.header.frame_id = msg.header.stamp, BASE
-        self.pose_pub.publish(out)
+        if self.sending:
+            self.pose_pub.publish(out)
         self.status_pub.publish(status)
         if self.target_pub.get_num_connections():
             stamp = msg.header.stamp
@@ -170,13 +192,13 @@ class Listener:
 def main():
     rospy.init_node("listener")
     try:
-        config_file, config, source, ws_file = read_params()
+        config_file, config, source, ws_file, follow_main_loop = read_params()
         if source == "file":
             teleop = load_teleop(config_file, ws_file)
             log_teleop(teleop, f"ws_center_file {ws_file!r}")
-            listener = Listener(teleop)
+            listener = Listener(teleop, follow_main_loop=follow_main_loop)
         else:
-            listener = Listener(None, config)
+            listener = Listener(None, config, follow_main_loop)
     except (ConfigError, WsCenterError, SetupError, HomeError) as e:
         rospy.logfatal("%s: %s", rospy.get_name(), e)
         sys.exit(1)
