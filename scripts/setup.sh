@@ -25,7 +25,7 @@ APT_PACKAGES=(
   # ROS 1 client library and tools
   python3-rospy python3-rostest python3-rosunit python3-roslaunch python3-rosmaster
   python3-rosmsg python3-rosnode python3-rostopic python3-rosservice python3-rosparam
-  python3-rosbag rospack-tools rosbash
+  python3-rosbag python3-rospkg rospack-tools rosbash
   # messages
   ros-std-msgs ros-std-srvs ros-geometry-msgs ros-sensor-msgs ros-visualization-msgs
   ros-tf2-msgs

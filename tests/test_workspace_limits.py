@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """rostest: driving the handle far outside the workspace never takes the tool tip out of it.
 
-With scaling_factor 3 the handle (0.07 m of its 0.075 m radius) asks for targets 0.21 m
-away: above the z limit, beyond both sphere limits, outside the opening angle. Every measured
+With scaling_factor 8 the handle (0.07 m of its 0.075 m radius) asks for targets 0.56 m
+away: above the z limit, beyond both sphere limits, outside the opening angle (at 0.72 m from
+joint 2, +-30 deg is 0.42 m sideways). Every measured
 tool tip must stay inside (1 mm for servo tracking), and listener.py reports which rule acted.
 Straight down is left out: below z = 0 is rule 4, which shuts the application down by design
 (tested in the kuka package).

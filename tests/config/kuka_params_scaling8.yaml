@@ -1,4 +1,4 @@
-# TEST CONFIG: the default kuka_params_rt.yaml with scaling_factor 3.0, so the handle
+# TEST CONFIG: the default kuka_params_rt.yaml with scaling_factor 8.0, so the handle
 # (Sigma.7 workspace radius 0.075 m) can ask for targets far outside the workspace.
 # Robot side of the teleoperation (thesis 6.1.2, Table 3, plus time_out and scaling_factor).
 # Read once by kuka.config.load_config, which rejects unknown keys and any value outside the
@@ -48,4 +48,4 @@ velocity_ptp: 0.2
 home_pos: [-18.0, 60.0, 0.0, -60.0, 0.0, 60.0, 0.0]
 use_home_pos: false
 time_out: 2.0
-scaling_factor: 3.0
+scaling_factor: 8.0
