@@ -20,6 +20,7 @@
   <arg name="operator" default="false" doc="true: the simulated operator (sim_operator.py) does the task on the simulated handle"/>
   <arg name="kuka_config" default="$(find kuka)/config/kuka_params_rt.yaml" doc="kuka_params_rt.yaml (thesis Table 3)"/>
   <arg name="output_dir" default="$(optenv ROS_HOME /tmp)" doc="where computation.py writes KukaTWS.csv for this run (mm)"/>
+  <arg name="omni_required" default="true" doc="false: the system keeps running when omni_node ends (the robot's watchdog takes it home)"/>
   <arg name="publish_commands" default="false" doc="true: publish /kuka/command and /sim_iiwa/command for the latency report"/>
 
   <include file="$(find kuka)/launch/kuka.launch">
@@ -29,7 +30,7 @@
     <arg name="port" value="$(arg port)"/>
     <arg name="config" value="$(arg kuka_config)"/>
     <arg name="ws_center_source" value="topic"/>
-    <arg name="calibrate" value="$(arg camera_calibration)"/>
+    <arg name="calibration_position" value="$(eval 'config' if arg('camera_calibration') else '')"/>
     <arg name="publish_commands" value="$(arg publish_commands)"/>
   </include>
 
@@ -37,6 +38,8 @@
     <arg name="driver" value="$(arg camera_driver)"/>
     <arg name="camera_calibration" value="$(arg camera_calibration)"/>
     <arg name="output_csv" value="$(arg output_dir)/KukaTWS.csv"/>
+    <!-- kuka_test asks for the calibration once the robot is at the calibration pose -->
+    <arg name="calibrate_at_start" value="false"/>
   </include>
 
   <include file="$(find omni)/launch/omni_node.launch">
@@ -44,6 +47,7 @@
     <arg name="haptic_feedback" value="$(arg haptic_feedback)"/>
     <arg name="kuka_config" value="$(arg kuka_config)"/>
     <arg name="registration" value="topic"/>
+    <arg name="required" value="$(arg omni_required)"/>
   </include>
 
   <node if="$(arg operator)" pkg="omni" type="sim_operator.py" name="sim_operator" output="screen">
