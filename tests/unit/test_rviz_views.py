@@ -24,9 +24,10 @@ PUBLISHED = {
     "/camera/rgb/debug_image": "sensor_msgs/Image",  # RGB_reader.py: detected markers drawn
     "/camera/cloud": "sensor_msgs/PointCloud2",  # camera_node.py
 }
-# Frames of the contract (tf2) that a TF display may list.
+# Frames of the contract's tf tree (Appendix A, URDF links); each TF display lists them all.
 FRAMES = {
     "iiwa_link_0",
+    *(f"iiwa_link_{i}" for i in range(1, 8)),
     "iiwa_link_ee",
     "tool_tip",
     "camera_link",
@@ -123,9 +124,10 @@ def test_tf_displays_list_only_contract_frames(name):
     for d in displays(load(name)):
         if d["Class"] != "rviz/TF":
             continue
-        frames = {k for k in d["Frames"] if k != "All Enabled"}
-        assert frames, f"{name}: TF display {d['Name']!r} lists no frames"
-        assert frames <= FRAMES, f"{name}: unknown frames {sorted(frames - FRAMES)}"
+        # rviz enables a frame it has no entry for, so each view lists every frame of the tree
+        listed = {k: v["Value"] for k, v in d["Frames"].items() if k != "All Enabled"}
+        assert set(listed) == FRAMES, f"{name}: frames differ by {sorted(set(listed) ^ FRAMES)}"
+        assert any(listed.values()), f"{name}: TF display {d['Name']!r} shows no frame"
     for d in displays(load(name)):
         if "Reference Frame" in d:
             assert d["Reference Frame"] in FRAMES
