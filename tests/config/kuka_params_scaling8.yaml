@@ -30,6 +30,12 @@
 # time_out       no target on /Pose4kuka for this long: stop the   2.0            s      (0, 60]
 #                servo and go home
 # scaling_factor handle displacement -> tool displacement (0.8)    0.8            -      (0, 10]
+# max_tool_speed the real-time setpoint of the tool tip moves at     0.1            m/s    (0, 1]
+#                most this fast towards the target, and every
+#                setpoint on the way is constrained again: the
+#                workspace holds along the path, not only at the
+#                targets (not in the thesis, whose viscosity is the
+#                only speed limit)
 #
 # The default workspace holds the thesis's hole (T_KUKA^WS of config/KukaTWS.csv, near
 # (0.659, -0.220, 0.089) m): tool-tip heights 0.04..0.14 m, 0.66..0.78 m from joint 2, +-30 deg
@@ -49,3 +55,4 @@ home_pos: [-18.0, 60.0, 0.0, -60.0, 0.0, 60.0, 0.0]
 use_home_pos: false
 time_out: 2.0
 scaling_factor: 8.0
+max_tool_speed: 0.1

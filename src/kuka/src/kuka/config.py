@@ -35,6 +35,7 @@ KEYS = (
     "use_home_pos",
     "time_out",
     "scaling_factor",
+    "max_tool_speed",
 )
 
 
@@ -61,6 +62,7 @@ class KukaConfig:
     use_home_pos: bool
     time_out: float  # [s]
     scaling_factor: float
+    max_tool_speed: float  # [m/s] of the tool-tip setpoint in real time
 
 
 def _number(data, key, low, high, low_open=True, high_open=False, unit=""):
@@ -160,6 +162,7 @@ def parse_config(data):
         use_home_pos=use_home_pos,
         time_out=_number(data, "time_out", 0.0, 60.0, unit=" s"),
         scaling_factor=_number(data, "scaling_factor", 0.0, 10.0),
+        max_tool_speed=_number(data, "max_tool_speed", 0.0, 1.0, unit=" m/s"),
     )
 
 

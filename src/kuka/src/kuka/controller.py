@@ -22,6 +22,7 @@ import numpy as np
 
 from kuka.guard import CommandGuard, GuardError
 from kuka.kst_client import KstConnectionError, KstError
+from kuka.workspace import WorkspaceError
 
 MAX_DT = 0.01  # a slower step is checked as if it took this long [s]
 MEASURE_EVERY = 10  # read the joints every this many servo steps
@@ -47,6 +48,8 @@ class KukaController:
         self.home = teleop.home
         self.velocity_ptp = teleop.config.velocity_ptp
         self.time_out = teleop.config.time_out
+        self.max_tool_speed = teleop.config.max_tool_speed
+        self.workspace = teleop.workspace
         self.guard = CommandGuard(teleop.model)
         self.w_task = w_task
         self.clock = clock
@@ -60,6 +63,7 @@ class KukaController:
         self.ik_iterations = 0
         self.loop_rate = 0.0
         self._q_ik = None
+        self._setpoint = None  # tool-tip setpoint of the real-time loop (3,) [m]
         self._last_step = None
         self._steps = 0
 
@@ -110,7 +114,7 @@ class KukaController:
         """One iteration of the control loop; never raises a KstError (it becomes STOPPED)."""
         try:
             self._step()
-        except (KstError, GuardError) as e:
+        except (KstError, GuardError, WorkspaceError) as e:
             self.fault(str(e))
 
     def _fresh_target(self):
@@ -131,6 +135,7 @@ class KukaController:
             if target is not None:
                 self.client.realTime_startDirectServoJoints()
                 self.commanded = self._q_ik = self.measured.copy()
+                self._setpoint = self.kinematics.fkine(self.measured)[:3, 3]
                 self._last_step, self._steps = None, 0
                 self._set_mode(Mode.REAL_TIME)
             else:
@@ -151,7 +156,7 @@ class KukaController:
             self.loop_rate = 0.95 * self.loop_rate + 0.05 / max(now - self._last_step, 1e-6)
         self._last_step = now
         self.target = T
-        result = self.kinematics.ikine(T, self._q_ik, self.w_task)
+        result = self.kinematics.ikine(self._next_setpoint(T, dt), self._q_ik, self.w_task)
         self.ik_iterations = result.iterations
         q = self.guard.limit_step(result.q, self.commanded, dt)
         self.guard.check(result, q, self.commanded, dt)
@@ -162,6 +167,22 @@ class KukaController:
         self._steps += 1
         if self._steps % MEASURE_EVERY == 0:
             self.measured = np.asarray(self.client.getJointsPositions())
+
+    def _next_setpoint(self, T, dt):
+        """The pose (4, 4) to solve for this step: the tool-tip setpoint moves towards the
+        target T by at most max_tool_speed * dt and is constrained to the workspace again, so
+        the tool stays inside along the way (the straight line between two points of the hollow
+        sphere segment can leave it) and the IK's joint steps stay small (a joint-space
+        interpolation to a far target bows out of the workspace)."""
+        step = T[:3, 3] - self._setpoint
+        distance = np.linalg.norm(step)
+        limit = self.max_tool_speed * dt
+        if distance > limit:
+            step *= limit / distance
+        self._setpoint = self.workspace.getConstrainedPosition(self._setpoint + step).position
+        S = T.copy()
+        S[:3, 3] = self._setpoint
+        return S
 
     def _halt(self, reason):
         if self.mode == Mode.REAL_TIME:

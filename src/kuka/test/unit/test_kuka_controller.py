@@ -154,3 +154,33 @@ def test_calibration_move_then_a_new_home(rig):
     controller.go_home("going home")
     assert (controller.mode, controller.reason) == (Mode.AT_HOME, "going home")
     assert tool_error(server, moved.home.tool_pose) < 1e-3
+
+
+def test_far_jump_between_inside_targets_keeps_every_tool_position_inside(rig):
+    """Two targets on opposite sides of the workspace: the setpoint is rate-limited and
+    constrained on the way, so no commanded or measured tool tip leaves the workspace."""
+    server, controller = rig
+    controller.connect_and_home()
+    ws = TELEOP.workspace
+    home = TELEOP.home.tool_pose
+    sideways = np.cross([0.0, 0.0, 1.0], TELEOP.mapping.tool_rotation[:, 0])
+    targets = []
+    for sign in (1.0, -1.0):
+        T = home.copy()
+        T[:3, 3] = ws.getConstrainedPosition(home[:3, 3] + sign * 0.3 * sideways).position
+        targets.append(T)
+    worst, speeds = 0.0, []
+    for T in targets:
+        last, last_t = None, None
+        deadline = time.monotonic() + 30.0
+        while time.monotonic() < deadline and tool_error(server, T) > 1e-3:
+            controller.set_target(T)
+            controller.step()
+            p = TELEOP.kinematics.fkine(controller.commanded)[:3, 3]
+            worst = max(worst, np.linalg.norm(ws.getConstrainedPosition(p).position - p))
+            if last is not None:
+                speeds.append(np.linalg.norm(p - last) / max(time.monotonic() - last_t, 1e-4))
+            last, last_t = p, time.monotonic()
+        assert tool_error(server, T) < 1e-3
+    assert worst < 0.5e-3, f"a commanded tool tip was {worst * 1e3:.2f} mm outside"
+    assert np.median(speeds) <= CONFIG.max_tool_speed * 1.2
