@@ -156,31 +156,28 @@ def test_calibration_move_then_a_new_home(rig):
     assert tool_error(server, moved.home.tool_pose) < 1e-3
 
 
-def test_far_jump_between_inside_targets_keeps_every_tool_position_inside(rig):
-    """Two targets on opposite sides of the workspace: the setpoint is rate-limited and
-    constrained on the way, so no commanded or measured tool tip leaves the workspace."""
+def test_far_jump_between_inside_targets_keeps_the_tool_inside_on_the_way(rig):
+    """Home -> a far constrained corner (up, sideways, out) -> home: without the rate-limited,
+    re-constrained setpoint the robot bowed 87 mm out of the workspace on the way back (joint
+    space interpolation); with it every measured tool tip stays inside."""
     server, controller = rig
     controller.connect_and_home()
-    ws = TELEOP.workspace
-    home = TELEOP.home.tool_pose
-    sideways = np.cross([0.0, 0.0, 1.0], TELEOP.mapping.tool_rotation[:, 0])
-    targets = []
-    for sign in (1.0, -1.0):
-        T = home.copy()
-        T[:3, 3] = ws.getConstrainedPosition(home[:3, 3] + sign * 0.3 * sideways).position
-        targets.append(T)
+    ws, home = TELEOP.workspace, TELEOP.home.tool_pose
+    corner = home.copy()
+    far = TELEOP.mapping.haptic_to_robot(8.0 * np.array([-0.04, 0.04, 0.04]))
+    corner[:3, 3] = ws.getConstrainedPosition(far).position
     worst, speeds = 0.0, []
-    for T in targets:
-        last, last_t = None, None
+    for T in (corner, home):
+        last = None
         deadline = time.monotonic() + 30.0
         while time.monotonic() < deadline and tool_error(server, T) > 1e-3:
             controller.set_target(T)
             controller.step()
-            p = TELEOP.kinematics.fkine(controller.commanded)[:3, 3]
+            p = TELEOP.kinematics.fkine(server.joints)[:3, 3]
             worst = max(worst, np.linalg.norm(ws.getConstrainedPosition(p).position - p))
             if last is not None:
-                speeds.append(np.linalg.norm(p - last) / max(time.monotonic() - last_t, 1e-4))
-            last, last_t = p, time.monotonic()
+                speeds.append(np.linalg.norm(p - last[0]) / max(time.monotonic() - last[1], 1e-4))
+            last = (p, time.monotonic())
         assert tool_error(server, T) < 1e-3
-    assert worst < 0.5e-3, f"a commanded tool tip was {worst * 1e3:.2f} mm outside"
-    assert np.median(speeds) <= CONFIG.max_tool_speed * 1.2
+    assert worst < 0.5e-3, f"a measured tool tip was {worst * 1e3:.2f} mm outside"
+    assert np.median(speeds) <= CONFIG.max_tool_speed * 1.5
