@@ -56,3 +56,48 @@ def settle(get, timeout, tolerance, window=1.0, what="a steady value"):
             raise AssertionError(f"waited {timeout:.0f} s for {what}: last {last} -> {now}")
         last = now
     raise AssertionError("shut down")
+
+
+class SimHand:
+    """The test as the operator's hand: holds the simulated handle (/HapticDev/sim_hand, via
+    the hand impedance) and presses button 1 (/HapticDev/sim_buttons)."""
+
+    def __init__(self):
+        from geometry_msgs.msg import PoseStamped
+        from std_msgs.msg import Int32
+
+        self._pose_type, self._int = PoseStamped, Int32
+        self.hand = rospy.Publisher("/HapticDev/sim_hand", PoseStamped, queue_size=1, latch=True)
+        self.buttons = rospy.Publisher("/HapticDev/sim_buttons", Int32, queue_size=1)
+
+    def hold(self, p):
+        """Hold the handle at p (3,) in sigma7_base [m]."""
+        msg = self._pose_type()
+        msg.header.frame_id, msg.header.stamp = "sigma7_base", rospy.Time.now()
+        msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = (float(v) for v in p)
+        msg.pose.orientation.w = 1.0  # a non-zero quaternion: held
+        self.hand.publish(msg)
+
+    def start_main_loop(self, haptic, timeout=240.0):
+        """Wait for the robot at home, press button 1 until MAIN_LOOP, release it.
+        haptic: a Latest of /HapticDev/state."""
+        from teleop_msgs.msg import HapticState
+
+        wait_for(
+            lambda: haptic.msg is not None and haptic.msg.robot_home,
+            timeout,
+            "the haptic station to see the robot at home",
+        )
+
+        def main_loop():
+            self.buttons.publish(self._int(1))
+            return haptic.msg.state == HapticState.MAIN_LOOP
+
+        wait_for(main_loop, 30.0, "MAIN_LOOP after pressing button 1", poll=0.2)
+        self.buttons.publish(self._int(0))
+
+
+def tool_tip(kuka):
+    """Measured tool tip (3,) [m] of a Latest of /kuka/state, or None."""
+    m = kuka.msg
+    return None if m is None or not m.measured else point(m.tool_pose.position)

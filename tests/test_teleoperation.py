@@ -12,8 +12,7 @@ import numpy as np
 import rospy
 import rostest
 from geometry_msgs.msg import PoseStamped
-from std_msgs.msg import Int32
-from system_helpers import Latest, point, settle, wait_for
+from system_helpers import Latest, SimHand, point, settle, tool_tip
 
 from kuka.config import CONFIG_FILE, load_config
 from kuka.setup_ros import setupROS
@@ -28,43 +27,23 @@ class TeleoperationTest(unittest.TestCase):
         rospy.init_node("test_teleoperation")
         cls.kuka = Latest("/kuka/state", KukaState)
         cls.haptic = Latest("/HapticDev/state", HapticState)
-        cls.hand = rospy.Publisher("/HapticDev/sim_hand", PoseStamped, queue_size=1, latch=True)
-        buttons = rospy.Publisher("/HapticDev/sim_buttons", Int32, queue_size=1)
+        cls.hand = SimHand()
         centre = rospy.wait_for_message("/kuka/ws_center", PoseStamped, timeout=120.0)
         config = load_config(rospy.get_param("~kuka_config", str(CONFIG_FILE)))
         cls.mapping = setupROS(config, point(centre.pose.position)).mapping
-        wait_for(
-            lambda: cls.haptic.msg is not None and cls.haptic.msg.robot_home,
-            240.0,
-            "the haptic station to see the robot at home",
-        )
-
-        def main_loop():
-            buttons.publish(Int32(1))
-            return cls.haptic.msg.state == HapticState.MAIN_LOOP
-
-        wait_for(main_loop, 30.0, "MAIN_LOOP after pressing button 1", poll=0.2)
-        buttons.publish(Int32(0))
-
-    def hold_hand(self, p):
-        msg = PoseStamped()
-        msg.header.frame_id, msg.header.stamp = "sigma7_base", rospy.Time.now()
-        msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = p
-        msg.pose.orientation.w = 1.0
-        self.hand.publish(msg)
+        cls.hand.start_main_loop(cls.haptic)
 
     def tool(self):
-        m = self.kuka.msg
-        return None if m is None or not m.measured else point(m.tool_pose.position)
+        return tool_tip(self.kuka)
 
     def test_each_haptic_axis_moves_the_tool_along_its_mapped_axis(self):
-        self.hold_hand([0.0, 0.0, 0.0])
+        self.hand.hold([0.0, 0.0, 0.0])
         home = settle(self.tool, 60.0, 2e-5, what="the tool at the handle origin")
         np.testing.assert_allclose(home, self.mapping.anchor, atol=1e-3)
         for axis in range(3):
             d = np.zeros(3)
             d[axis] = STEP
-            self.hold_hand(d)
+            self.hand.hold(d)
             moved = settle(self.tool, 60.0, 2e-5, what=f"the tool after a handle step {d}")
             expected = self.mapping.scaling_factor * self.mapping.vector_haptic_to_robot(d)
             np.testing.assert_allclose(moved - home, expected, atol=1e-3, err_msg=f"step {d}")

@@ -11,9 +11,7 @@ import numpy as np
 import rosnode
 import rospy
 import rostest
-from geometry_msgs.msg import PoseStamped
-from std_msgs.msg import Int32
-from system_helpers import Latest, point, settle, wait_for
+from system_helpers import Latest, SimHand, point, settle, tool_tip, wait_for
 
 from kuka.config import CONFIG_FILE, load_config
 from teleop_msgs.msg import HapticState, KukaState
@@ -25,23 +23,13 @@ class WatchdogTest(unittest.TestCase):
         time_out = load_config(rospy.get_param("~kuka_config", str(CONFIG_FILE))).time_out
         kuka = Latest("/kuka/state", KukaState, keep=True)
         haptic = Latest("/HapticDev/state", HapticState)
-        hand = rospy.Publisher("/HapticDev/sim_hand", PoseStamped, queue_size=1, latch=True)
-        buttons = rospy.Publisher("/HapticDev/sim_buttons", Int32, queue_size=1)
-        wait_for(lambda: haptic.msg is not None and haptic.msg.robot_home, 240.0, "robot home")
+        hand = SimHand()
+        hand.start_main_loop(haptic)
         home = point(kuka.msg.tool_pose.position)
-
-        def main_loop():
-            buttons.publish(Int32(1))
-            return haptic.msg.state == HapticState.MAIN_LOOP
-
-        wait_for(main_loop, 30.0, "MAIN_LOOP after pressing button 1", poll=0.2)
-        msg = PoseStamped()
-        msg.header.frame_id = "sigma7_base"
-        msg.pose.position.y, msg.pose.orientation.w = 0.02, 1.0  # 16 mm sideways at the tool
-        hand.publish(msg)
+        hand.hold([0.0, 0.02, 0.0])  # 16 mm sideways at the tool
 
         def tool():
-            return point(kuka.msg.tool_pose.position)
+            return tool_tip(kuka)
 
         moved = settle(tool, 60.0, 5e-5, what="the tool following the handle")
         self.assertGreater(np.linalg.norm(moved - home), 0.01)

@@ -14,9 +14,7 @@ import unittest
 import numpy as np
 import rospy
 import rostest
-from geometry_msgs.msg import PoseStamped
-from std_msgs.msg import Int32
-from system_helpers import Latest, point, settle, wait_for
+from system_helpers import Latest, SimHand, point, settle, tool_tip
 
 from kuka.config import load_config
 from kuka.robot_model import load_robot_model
@@ -36,29 +34,11 @@ class WorkspaceLimitsTest(unittest.TestCase):
         cls.kuka = Latest("/kuka/state", KukaState, keep=True)
         cls.status = Latest("/kuka/workspace_status", WorkspaceStatus, keep=True)
         cls.haptic = Latest("/HapticDev/state", HapticState)
-        cls.hand = rospy.Publisher("/HapticDev/sim_hand", PoseStamped, queue_size=1, latch=True)
-        buttons = rospy.Publisher("/HapticDev/sim_buttons", Int32, queue_size=1)
-        wait_for(
-            lambda: cls.haptic.msg is not None and cls.haptic.msg.robot_home, 240.0, "robot home"
-        )
-
-        def main_loop():
-            buttons.publish(Int32(1))
-            return cls.haptic.msg.state == HapticState.MAIN_LOOP
-
-        wait_for(main_loop, 30.0, "MAIN_LOOP after pressing button 1", poll=0.2)
-        buttons.publish(Int32(0))
-
-    def hold_hand(self, p):
-        msg = PoseStamped()
-        msg.header.frame_id, msg.header.stamp = "sigma7_base", rospy.Time.now()
-        msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = p
-        msg.pose.orientation.w = 1.0
-        self.hand.publish(msg)
+        cls.hand = SimHand()
+        cls.hand.start_main_loop(cls.haptic)
 
     def tool(self):
-        m = self.kuka.msg
-        return None if m is None or not m.measured else point(m.tool_pose.position)
+        return tool_tip(self.kuka)
 
     def outside_distance(self, p):
         return np.linalg.norm(self.workspace.getConstrainedPosition(p).position - p)
@@ -70,14 +50,14 @@ class WorkspaceLimitsTest(unittest.TestCase):
         rules = 0
         for d in directions:
             d = FAR * np.asarray(d, float) / np.linalg.norm(d)
-            self.hold_hand(d)
+            self.hand.hold(d)
             tool = settle(self.tool, 90.0, 5e-5, what=f"the tool for handle {d}")
             status = self.status.msg
             self.assertFalse(status.inside, f"handle {d}: raw target should be outside")
             self.assertEqual(status.error, "")
             rules |= status.rules_applied
             np.testing.assert_allclose(tool, point(status.constrained), atol=TOLERANCE)
-            self.hold_hand([0.0, 0.0, 0.0])
+            self.hand.hold([0.0, 0.0, 0.0])
             settle(self.tool, 90.0, 5e-5, what="the tool back at the origin")
         self.assertEqual(rules & 7, 7, f"rules 1-3 should all have acted, got bitmask {rules}")
         worst = max(

@@ -6,6 +6,8 @@ never mix them. T_a_b maps points of frame b into frame a: p_a = T_a_b @ p_b.
 
 import numpy as np
 
+from kuka.rotations import QuaterniontoRotation, RotationError
+
 
 class TransformError(ValueError):
     """A matrix that is not a finite rigid transform."""
@@ -73,19 +75,12 @@ def quaternion_from_matrix(R):
 
 
 def matrix_from_quaternion(q):
-    """Rotation (3, 3) of a quaternion [x, y, z, w] (normalised here)."""
-    q = np.asarray(q, dtype=float).reshape(4)
-    n = np.linalg.norm(q)
-    if not np.isfinite(n) or n < 1e-12:
-        raise TransformError(f"quaternion = {q.tolist()}: must be finite and non-zero")
-    x, y, z, w = q / n
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    """Rotation (3, 3) of a quaternion [x, y, z, w] (ROS order; normalised here)."""
+    x, y, z, w = np.asarray(q, dtype=float).reshape(4)
+    try:
+        return QuaterniontoRotation([w, x, y, z])  # the thesis's [qw, qx, qy, qz] order
+    except RotationError as e:
+        raise TransformError(str(e)) from e
 
 
 def rotation_angle(R):
