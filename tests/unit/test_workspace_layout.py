@@ -40,7 +40,10 @@ def test_library_modules_import_without_rospy(name):
         "bad = sorted(m for m in sys.modules if m.split('.')[0] in ros)\n"
         "assert not bad, bad\n"
     )
-    env = dict(os.environ, PYTHONPATH=str(src))
+    # the libraries may use each other (camera and omni build on kuka), never ROS
+    env = dict(
+        os.environ, PYTHONPATH=os.pathsep.join(str(ROOT / "src" / p / "src") for p in LIBRARIES)
+    )
     result = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
 
