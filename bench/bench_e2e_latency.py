@@ -32,8 +32,11 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "docs" / "bench" / "e2e_latency.md"
+OUT_FULL = ROOT / "docs" / "bench" / "e2e_latency_full_system.md"
+SOURCE_FULL = "omni_node.py in full_system.launch with the simulated operator (CAD mode)"
 LAUNCH = ROOT / "bench" / "e2e_latency.launch"
 OMNI_NODE = ROOT / "src" / "omni" / "nodes" / "omni_node.py"
+FULL_SYSTEM = ROOT / "launch" / "full_system.launch"
 HAPTIC_HZ = 1000.0
 RADIUS, CIRCLE_HZ = 0.003, 0.2  # fake handle motion [m], [Hz]
 TARGET_P50, TARGET_P99 = 2.0, 5.0  # [ms]
@@ -159,8 +162,24 @@ def main():
         return 1
     port = free_port()
     os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{port}"
+    if args.with_omni:
+        # the whole system: robot, haptic station, camera nodes (CAD mode, so the simulated
+        # camera is not rendering), and the simulated operator driving the handle
+        command = [
+            "roslaunch",
+            "-p",
+            str(port),
+            str(FULL_SYSTEM),
+            "operator:=true",
+            "rviz:=false",
+            "publish_commands:=true",
+            "camera_calibration:=false",
+            "camera_driver:=real",
+        ]
+    else:
+        command = ["roslaunch", "-p", str(port), str(LAUNCH), "with_omni:=false"]
     launch = subprocess.Popen(
-        ["roslaunch", "-p", str(port), str(LAUNCH), f"with_omni:={str(args.with_omni).lower()}"],
+        command,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
         start_new_session=True,
@@ -169,17 +188,18 @@ def main():
     try:
         time.sleep(3.0)  # the master
         rec = Recorder()
-        deadline = time.monotonic() + 120.0
+        deadline = time.monotonic() + 240.0
         while not rec.at_home and time.monotonic() < deadline:
             time.sleep(0.1)
         if not rec.at_home:
-            print("the robot did not reach home within 120 s", file=sys.stderr)
+            print("the robot did not reach home within 240 s", file=sys.stderr)
             return 1
         if not args.with_omni:
             haptic = subprocess.Popen(
                 [sys.executable, __file__, "--fake-haptic", str(args.duration + 5.0)]
             )
-        time.sleep(3.0)  # REAL_TIME entered, steady state
+        # REAL_TIME entered, steady state (with omni: the operator presses button 1 and starts)
+        time.sleep(8.0 if args.with_omni else 3.0)
         rec.recording = True
         time.sleep(args.duration)
         rec.recording = False
@@ -207,12 +227,14 @@ def report(args, rec, rows, unmatched, samples):
         "arrival -> /kuka/command seen (reply + echo)",
     )
     lines = [
-        "## End-to-end latency (bench/bench_e2e_latency.py, provisional)",
+        "## End-to-end latency (bench/bench_e2e_latency.py"
+        + (" --with-omni: the whole system" if args.with_omni else ": the robot side")
+        + ")",
         "",
         f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python "
         f"{platform.python_version()}; shared with other runs, so figures are provisional "
         f"(1-min load average at the end: {os.getloadavg()[0]:.1f}). "
-        f"Source: {'omni_node.py' if args.with_omni else 'fake haptic publisher'} at "
+        f"Source: {SOURCE_FULL if args.with_omni else 'fake haptic publisher'} at "
         f"{HAPTIC_HZ:.0f} Hz, {args.duration:.0f} s recorded; sim_iiwa + kuka_test + listener "
         "(+ this recorder) running.",
         "",
@@ -245,8 +267,9 @@ def report(args, rec, rows, unmatched, samples):
     ]
     text = "\n".join(lines)
     print(text)
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(text, encoding="utf-8")
+    out = OUT_FULL if args.with_omni else OUT
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text, encoding="utf-8")
 
 
 if __name__ == "__main__":

@@ -10,8 +10,10 @@ mkdir -p docs/bench
 status=0
 for b in bench/bench_*.py; do
   echo "== $b"
-  python "$b" "$@" || { echo "benchmark $b FAILED"; status=1; }
+  python "$b" || { echo "benchmark $b FAILED"; status=1; }
 done
+echo "== bench/bench_e2e_latency.py --with-omni (the whole system)"
+python bench/bench_e2e_latency.py --with-omni || { echo "benchmark e2e --with-omni FAILED"; status=1; }
 {
   echo "# Benchmarks"
   echo

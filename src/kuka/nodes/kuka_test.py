@@ -18,6 +18,7 @@ iiwa_joint_1..7) and the latched /kuka/at_home (std_msgs/Bool); offers /kuka/sto
 Params: ~config, ~ws_center_file (as listener.py), ~sim (true), ~robot_ip ("" = the config's
 ip), ~port (the config's port), ~port_param (name of a parameter holding the port, e.g.
 /sim_iiwa/bound_port, waited for; tests use it with a free port), ~publish_rate (50 Hz),
+~servo_rate (1000 Hz: the pace of the real-time loop, [50, 5000]),
 ~ws_center_source ("file" | "topic"), ~calibration_position ("" = no calibration move;
 "config" = config/calibration.yaml; or 3 numbers [mm], tool tip in iiwa_link_0; needs
 ~ws_center_source topic), ~calibrate_service ("/camera/calibrate"; "" = do not call, only
@@ -28,6 +29,7 @@ command, position = the joints sent [rad], one message per servo command).
 
 import sys
 import threading
+import time
 
 import numpy as np
 import rospy
@@ -98,7 +100,16 @@ def read_params(config):
     rate = rospy.get_param("~publish_rate", 50.0)
     if not isinstance(rate, int | float) or not 1.0 <= rate <= 1000.0:
         raise ConfigError(f"~publish_rate = {rate!r}: allowed range [1, 1000] Hz")
-    params = {"sim": bool(sim), "host": host, "port": port, "publish_rate": float(rate)}
+    servo_rate = rospy.get_param("~servo_rate", 1000.0)
+    if not isinstance(servo_rate, int | float) or not 50.0 <= servo_rate <= 5000.0:
+        raise ConfigError(f"~servo_rate = {servo_rate!r}: allowed range [50, 5000] Hz")
+    params = {
+        "sim": bool(sim),
+        "host": host,
+        "port": port,
+        "publish_rate": float(rate),
+        "servo_rate": float(servo_rate),
+    }
     rospy.loginfo("%s: %s", rospy.get_name(), params)
     return params
 
@@ -247,9 +258,18 @@ class KukaTestNode:
             self.at_home_pub.publish(Bool(at_home))
 
     def loop(self):
+        """The real-time loop, paced at ~servo_rate: the KST round trip alone would let it
+        spin as fast as the machine allows and starve the haptic and listener nodes sharing
+        it (the real controller's servo cycle is 1 ms anyway)."""
         last = None
+        period = 1.0 / self.params["servo_rate"]
+        deadline = time.perf_counter()
         while self._running and not rospy.is_shutdown():
             self.controller.step()
+            deadline = max(deadline + period, time.perf_counter() - period)
+            pause = deadline - time.perf_counter()
+            if pause > 0:
+                time.sleep(pause)
             if self.controller.mode != last:
                 last = self.controller.mode
                 log = rospy.logerr if last == Mode.STOPPED else rospy.loginfo
