@@ -21,6 +21,8 @@
   <arg name="operator" default="false" doc="true: the simulated operator (sim_operator.py) does the task on the simulated handle"/>
   <arg name="kuka_config" default="$(find kuka)/config/kuka_params_rt.yaml" doc="kuka_params_rt.yaml (thesis Table 3)"/>
   <arg name="output_dir" default="$(optenv ROS_HOME /tmp)" doc="where computation.py writes KukaTWS.csv for this run (mm)"/>
+  <arg name="camera_rgb_rate" default="15.0" doc="simulated camera RGB rate [Hz] (Acusense 15); each moving 1600x1200 frame costs ~0.3 s of CPU in Python"/>
+  <arg name="camera_depth_rate" default="10.0" doc="simulated depth and point-cloud rate [Hz] (Acusense 10)"/>
   <arg name="omni_required" default="true" doc="false: the system keeps running when omni_node ends (the robot's watchdog takes it home)"/>
   <arg name="publish_commands" default="false" doc="true: publish /kuka/command and /sim_iiwa/command for the latency report"/>
 
@@ -42,6 +44,8 @@
     <arg name="output_csv" value="$(arg output_dir)/KukaTWS.csv"/>
     <!-- kuka_test asks for the calibration once the robot is at the calibration pose -->
     <arg name="calibrate_at_start" value="false"/>
+    <arg name="rgb_rate" value="$(arg camera_rgb_rate)"/>
+    <arg name="depth_rate" value="$(arg camera_depth_rate)"/>
   </include>
 
   <include file="$(find omni)/launch/omni_node.launch">

@@ -14,8 +14,10 @@ export ROS_HOME="$RUN"
 port=$(python -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 export ROS_MASTER_URI="http://127.0.0.1:$port"
 echo "demo: full_system.launch in simulation (master $ROS_MASTER_URI, logs in build/demo)"
+# The simulated camera renders each moving 1600x1200 frame in Python (~0.3 s of CPU): at 3 Hz
+# RGB / 1 Hz depth it leaves the two cores to the 1 kHz haptic loop and the robot.
 roslaunch -p "$port" launch/full_system.launch operator:=true publish_commands:=true \
-  output_dir:="$RUN" "$@" >"$RUN/roslaunch.log" 2>&1 &
+  camera_rgb_rate:=3 camera_depth_rate:=1 output_dir:="$RUN" "$@" >"$RUN/roslaunch.log" 2>&1 &
 launch=$!
 trap 'kill -INT $launch 2>/dev/null; wait $launch 2>/dev/null' EXIT
 sleep 3

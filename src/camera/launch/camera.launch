@@ -9,6 +9,8 @@
   <arg name="output_csv" default="$(find kuka)/config/KukaTWS.csv" doc="where computation.py writes T_KUKA^WS (4x4 mm)"/>
   <arg name="rgb_image" default="/camera/rgb/image_raw" doc="RGB image topic RGB_reader reads (rgb8, bgr8 or mono8)"/>
   <arg name="rgb_info" default="/camera/rgb/camera_info" doc="its CameraInfo (plumb_bob)"/>
+  <arg name="rgb_rate" default="15.0" doc="sim RGB rate [Hz], 0.1..30 (Acusense: 15)"/>
+  <arg name="depth_rate" default="10.0" doc="sim depth and cloud rate [Hz], 0.1..30 (Acusense: 10)"/>
   <arg name="noise_std" default="2.0" doc="sim pixel noise [grey levels], 0..50"/>
   <arg name="blur_sigma" default="0.5" doc="sim Gaussian blur [px], 0..10"/>
   <arg name="continuous" default="false" doc="RGB_reader: publish /camera/relative_pose every ~frames frames (else on /camera/calibrate)"/>
@@ -20,6 +22,8 @@
     <param name="markers_config" value="$(arg markers_config)"/>
     <param name="sim_world" value="$(arg sim_world)"/>
     <param name="noise_std" value="$(arg noise_std)"/>
+    <param name="rgb_rate" value="$(arg rgb_rate)"/>
+    <param name="depth_rate" value="$(arg depth_rate)"/>
     <param name="blur_sigma" value="$(arg blur_sigma)"/>
   </node>
 
