@@ -13,6 +13,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from kuka.rotations import abc_to_rotation
+
 CONFIG_DIR = Path(__file__).resolve().parents[2] / "config"
 CALIBRATION_FILE = CONFIG_DIR / "calibration.yaml"
 CAMERA_MOUNT_FILE = CONFIG_DIR / "camera_mount.yaml"
@@ -105,13 +107,8 @@ def load_camera_in_flange(path=CAMERA_MOUNT_FILE):
     with open(path, encoding="utf-8") as f:
         mount = yaml.safe_load(f)["rgb_optical_in_flange"]
     roll, pitch, yaw = mount["rpy"]
-    cr, sr, cp, sp, cy, sy = (f(a) for a in (roll, pitch, yaw) for f in (math.cos, math.sin))
     T = np.eye(4)
-    T[:3, :3] = [
-        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-        [-sp, cp * sr, cp * cr],
-    ]
+    T[:3, :3] = abc_to_rotation([yaw, pitch, roll])  # URDF rpy: Rz(yaw) Ry(pitch) Rx(roll)
     T[:3, 3] = mount["xyz"]
     return T
 
