@@ -14,12 +14,11 @@ every target is a tool-tip pose, so nothing is added.
 """
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
-import yaml
 
 from camera.transforms import make_transform, rot_z
+from camera.yaml_files import read_yaml
 
 
 class ChainError(ValueError):
@@ -59,12 +58,7 @@ class CadConfig:
 
     @classmethod
     def load(cls, path):
-        path = Path(path)
-        try:
-            data = yaml.safe_load(path.read_text())
-        except (OSError, yaml.YAMLError) as e:
-            raise ChainError(f"{path}: cannot read: {e}") from e
-        return cls.from_dict(data, source=str(path))
+        return cls.from_dict(read_yaml(path, ChainError), source=str(path))
 
 
 @dataclass(frozen=True)

@@ -15,6 +15,8 @@ import cv2
 import numpy as np
 import yaml
 
+from camera.yaml_files import read_yaml
+
 
 class MarkerConfigError(ValueError):
     """A marker configuration or request that does not match the dictionary or the print."""
@@ -88,12 +90,7 @@ class MarkerConfig:
 
     @classmethod
     def load(cls, path):
-        path = Path(path)
-        try:
-            data = yaml.safe_load(path.read_text())
-        except (OSError, yaml.YAMLError) as e:
-            raise MarkerConfigError(f"{path}: cannot read: {e}") from e
-        return cls.from_dict(data, source=str(path))
+        return cls.from_dict(read_yaml(path, MarkerConfigError), source=str(path))
 
     def to_dict(self):
         return {

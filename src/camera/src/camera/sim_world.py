@@ -7,15 +7,14 @@ from CAD's 65 mm, as the real blocks did. The YAML is in mm and degrees; SimWorl
 """
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
-import yaml
 
 from camera.chain import mm_to_m
 from camera.markers import marker_bits, marker_texture
 from camera.sim_render import Scene, TexturedPlane
 from camera.transforms import make_transform, rot_z
+from camera.yaml_files import read_yaml
 
 
 class SimWorldError(ValueError):
@@ -120,9 +119,4 @@ class SimWorld:
 
     @classmethod
     def load(cls, path, markers):
-        path = Path(path)
-        try:
-            data = yaml.safe_load(path.read_text())
-        except (OSError, yaml.YAMLError) as e:
-            raise SimWorldError(f"{path}: cannot read: {e}") from e
-        return cls.from_dict(data, markers, source=str(path))
+        return cls.from_dict(read_yaml(path, SimWorldError), markers, source=str(path))
