@@ -26,7 +26,7 @@ from camera.markers import MarkerConfig
 from camera.sim_world import SimWorld
 from kuka.config import CONFIG_FILE, load_config
 from kuka.robot_model import load_robot_model
-from kuka.workspace import Workspace
+from kuka.workspace import Workspace, WorkspaceError
 from omni.task_report import TaskReport
 from teleop_msgs.msg import HapticState, KukaState, WorkspaceStatus
 
@@ -50,14 +50,16 @@ class TaskReportNode:
         workspace = Workspace.from_config(config, load_robot_model(config.robot, config.flange))
 
         def inside(p):
-            c = workspace.getConstrainedPosition(p).position
+            try:
+                c = workspace.getConstrainedPosition(p).position
+            except WorkspaceError:  # a forbidden point (rule 4) is a violation, not a crash
+                return False
             return np.linalg.norm(c - p) <= WORKSPACE_TOLERANCE
 
         self.report = TaskReport(ground_truth(), float(rospy.get_param("~depth", 0.008)), inside)
         self.timeout = float(rospy.get_param("~timeout", 600.0))
         self.report_file = rospy.get_param("~report_file", "")
         self.phase = "WAITING"
-        self._sent = {}
         rospy.Subscriber("/kuka/ws_center", PoseStamped, self._on_centre, queue_size=1)
         rospy.Subscriber("/kuka/state", KukaState, self._on_kuka, queue_size=10)
         rospy.Subscriber("/kuka/workspace_status", WorkspaceStatus, self._on_status, queue_size=100)
@@ -86,19 +88,11 @@ class TaskReportNode:
     def _on_phase(self, msg):
         self.phase = msg.data
 
-    @staticmethod
-    def _key(msg):
-        return tuple(np.round(msg.position, 4))
-
     def _on_sent(self, msg):
-        self._sent[self._key(msg)] = msg.header.stamp.to_sec()
-        if len(self._sent) > 5000:
-            self._sent.pop(next(iter(self._sent)))
+        self.report.add_sent(msg.position, msg.header.stamp.to_sec())
 
     def _on_arrived(self, msg):
-        stamp = self._sent.pop(self._key(msg), None)
-        if stamp is not None:
-            self.report.latencies.append(msg.header.stamp.to_sec() - stamp)
+        self.report.add_arrived(msg.position, msg.header.stamp.to_sec())
 
     def run(self):
         deadline = rospy.Time.now() + rospy.Duration(self.timeout)

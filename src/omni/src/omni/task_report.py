@@ -5,6 +5,8 @@ vertical axis; the ground truth is the simulated world's hole, the calibrated on
 system computed (/kuka/ws_center).
 """
 
+import threading
+from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -24,6 +26,9 @@ class TaskReport:
     targets: int = 0
     loop_rates: list = field(default_factory=list)
     latencies: list = field(default_factory=list)  # [s]
+    _sent: deque = field(default_factory=deque, repr=False)  # (joints key, haptic stamp)
+    _arrived: deque = field(default_factory=deque, repr=False)  # (joints key, arrival)
+    _lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
 
     def add_tool(self, p, phase):
         """A measured tool-tip position (3,) [m] during `phase` of the operator."""
@@ -38,6 +43,35 @@ class TaskReport:
         self.targets += 1
         self.forbidden += bool(error)
         self.constrained += bool(rules_applied) and not error
+
+    def add_sent(self, joints, stamp):
+        """A joint command (7,) [rad] sent for the haptic sample stamped `stamp` [s]."""
+        with self._lock:
+            self._sent.append((self._key(joints), stamp))
+            self._pair()
+
+    def add_arrived(self, joints, stamp):
+        """A joint command (7,) [rad] that arrived at the simulated server at `stamp` [s]."""
+        with self._lock:
+            self._arrived.append((self._key(joints), stamp))
+            self._pair()
+
+    @staticmethod
+    def _key(joints):
+        return tuple(round(float(v), 4) for v in joints)  # as the KST protocol rounds them
+
+    def _pair(self):
+        """Commands arrive in the order they were sent, one arrival each: pair the queues in
+        order. A repeated joint value (the robot holding still) cannot pair a new arrival with
+        an old command, and a send whose arrival was missed is dropped at the next match."""
+        while self._sent and self._arrived:
+            key, arrival = self._arrived[0]
+            while self._sent and self._sent[0][0] != key:
+                self._sent.popleft()
+            if not self._sent:
+                return  # its send is not here yet (or was missed): keep the arrival
+            self.latencies.append(arrival - self._sent.popleft()[1])
+            self._arrived.popleft()
 
     @property
     def violations(self):

@@ -43,3 +43,25 @@ def test_unmeasured_figures_say_so():
     assert f["calibration_error"] == pytest.approx(0.0005)
     assert f["latency_p50"] == pytest.approx(0.0015)
     assert "0.500 mm" in r.text()
+
+
+def test_latency_pairs_commands_in_order_even_when_joint_values_repeat():
+    """Holding still sends the same joints again and again: each arrival pairs with its own
+    send, not with an old one of equal value (that once gave a 2.9 s 'latency')."""
+    r = TaskReport(TRUTH, depth=0.008, inside=inside)
+    q_hold, q_move = np.zeros(7), np.full(7, 0.1)
+    r.add_sent(q_hold, 0.0)
+    r.add_arrived(q_hold, 0.001)
+    r.add_sent(q_move, 1.0)
+    r.add_arrived(q_move, 1.001)
+    r.add_arrived(q_hold, 3.002)  # its send is handled after it (two topics, two callbacks)
+    r.add_sent(q_hold, 3.0)
+    np.testing.assert_allclose(r.latencies, [0.001, 0.001, 0.002], atol=1e-12)
+
+
+def test_a_send_whose_arrival_was_missed_is_skipped():
+    r = TaskReport(TRUTH, depth=0.008, inside=inside)
+    r.add_sent(np.zeros(7), 0.0)  # its arrival never seen
+    r.add_sent(np.ones(7), 0.5)
+    r.add_arrived(np.ones(7), 0.502)
+    np.testing.assert_allclose(r.latencies, [0.002], atol=1e-12)
