@@ -56,7 +56,7 @@
     <arg name="required" value="$(arg omni_required)"/>
   </include>
 
-  <node if="$(arg operator)" pkg="omni" type="sim_operator.py" name="sim_operator" output="screen">
+  <node if="$(arg operator)" pkg="experiments" type="sim_operator.py" name="sim_operator" output="screen">
     <param name="kuka_config" value="$(arg kuka_config)"/>
   </node>
 

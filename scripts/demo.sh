@@ -22,7 +22,7 @@ launch=$!
 trap 'kill -INT $launch 2>/dev/null; wait $launch 2>/dev/null' EXIT
 sleep 3
 echo "demo: calibrating, homing, then the simulated operator drills (a few minutes)"
-rosrun omni task_report.py _timeout:=900 _report_file:="$RUN/report.txt"
+rosrun experiments task_report.py _timeout:=900 _report_file:="$RUN/report.txt"
 status=$?
 if ((status != 0)); then
   echo "demo: FAILED (exit $status); the last lines of build/demo/roslaunch.log:"

@@ -12,5 +12,6 @@
   <test_depend>teleop_msgs</test_depend>
   <test_depend>kuka</test_depend>
   <test_depend>omni</test_depend>
+  <test_depend>experiments</test_depend>
   <test_depend>camera</test_depend>
 </package>

@@ -15,7 +15,7 @@ from geometry_msgs.msg import PoseStamped, WrenchStamped
 from std_msgs.msg import String
 from system_helpers import Latest, point, wait_for
 
-from omni.operator import OperatorParams
+from experiments.operator import OperatorParams
 from teleop_msgs.msg import KukaState
 
 

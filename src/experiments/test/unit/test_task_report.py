@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from omni.task_report import TaskReport
+from experiments.task_report import TaskReport
 
 TRUTH = np.array([0.66, -0.22, 0.089])
 

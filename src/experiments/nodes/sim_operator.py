@@ -4,7 +4,7 @@
 Waits for the workspace centre (/kuka/ws_center, latched) and for the haptic station to be
 HOMING with the robot at home, presses button 1 (/HapticDev/sim_buttons), and once the
 station is in MAIN_LOOP moves the hand (/HapticDev/sim_hand, held through the simulated hand
-impedance, so it feels the rendered forces) through omni.operator.SimulatedOperator's plan,
+impedance, so it feels the rendered forces) through experiments.operator.SimulatedOperator's plan,
 reading the handle on /HapticDev/pose (sigma7_base) to yield to the guide once the burr is
 through the guide's hole. Publishes the phase on /sim_operator/phase (std_msgs/String,
 latched; DONE at the end).
@@ -23,9 +23,9 @@ import rospy
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Int32, String
 
+from experiments.operator import OperatorError, OperatorParams, SimulatedOperator
 from kuka.config import CONFIG_FILE, ConfigError, load_config
 from kuka.setup_ros import SetupError, setupROS
-from omni.operator import OperatorError, OperatorParams, SimulatedOperator
 from teleop_msgs.msg import HapticState
 
 BUTTON_1 = 1

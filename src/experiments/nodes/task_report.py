@@ -24,10 +24,10 @@ from std_msgs.msg import String
 from camera.chain import CadConfig
 from camera.markers import MarkerConfig
 from camera.sim_world import SimWorld
+from experiments.task_report import TaskReport
 from kuka.config import CONFIG_FILE, load_config
 from kuka.robot_model import load_robot_model
 from kuka.workspace import Workspace, WorkspaceError
-from omni.task_report import TaskReport
 from teleop_msgs.msg import HapticState, KukaState, WorkspaceStatus
 
 WORKSPACE_TOLERANCE = 1e-4  # m: measured tool tips may sit this far outside (servo tracking)

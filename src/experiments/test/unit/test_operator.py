@@ -1,10 +1,13 @@
 """The simulated operator's plan: phases in order, the aiming error, depth, tremor bounds."""
 
+import importlib.util
+from pathlib import Path
+
 import numpy as np
 import pytest
 
+from experiments.operator import PHASES, OperatorError, OperatorParams, SimulatedOperator
 from kuka.mapping import HapticToToolMapping
-from omni.operator import PHASES, OperatorError, OperatorParams, SimulatedOperator
 
 HOLE = np.array([0.655, -0.226, 0.0889])
 MAPPING = HapticToToolMapping([0.95, -0.31, 0.0], HOLE + [0, 0, 0.015], 0.8)
@@ -76,10 +79,20 @@ def test_the_operator_keeps_the_lateral_position_the_guide_gave_once_through_its
     assert np.hypot(*(end - HOLE)[:2]) == pytest.approx(op.params.side_offset)
 
 
+def omni_test_scene():
+    """The omni unit tests' thesis scene (src/omni/test/unit/conftest.py), loaded by path: a
+    second module named ``conftest`` would shadow this package's own."""
+    path = Path(__file__).resolve().parents[3] / "omni" / "test" / "unit" / "conftest.py"
+    spec = importlib.util.spec_from_file_location("omni_unit_scene", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.Scene
+
+
 def drill_task(feedback):
     """Operator + hand impedance + SimulatedSigma7 + HapticController with the full scene (burr
     model) at 1 kHz, in-process. Returns the deepest tool tip (3,) in iiwa_link_0 [m]."""
-    from conftest import Scene
+    Scene = omni_test_scene()
 
     from omni.controller import HapticController
     from omni.device import SIGMA7
