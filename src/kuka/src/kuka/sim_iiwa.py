@@ -24,6 +24,9 @@ import numpy as np
 from kuka.dh import dh_fkine
 from kuka.kst_client import N_JOINTS, format_number
 from kuka.rotations import rotation_to_abc
+from kuka.servo_law import (
+    servo_step,  # noqa: F401  (the law's public home: kuka.sim_iiwa.servo_step)
+)
 from kuka.sim_kst_session import SimKstSession
 
 DEFAULT_INITIAL_JOINTS_DEG = (0.0, 30.0, 0.0, -60.0, 0.0, 60.0, 0.0)  # bent, far from limits
@@ -230,7 +233,7 @@ class SimIiwaServer:
             self._servo_target = self._joints.copy()
             return True
 
-    def servo_step(self, target):
+    def set_servo_target(self, target):
         """Servo destination = target clamped around the current joints; False if not servo."""
         arrival = time.time()
         with self._lock:

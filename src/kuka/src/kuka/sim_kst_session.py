@@ -105,7 +105,7 @@ class SimKstSession:
             if target is None or not server.within_limits(target):
                 return ["nak"]
             if server.mode == "servo":
-                return ["done" if server.servo_step(target) else "nak"]
+                return ["done" if server.set_servo_target(target) else "nak"]
             if server.mode != "idle":
                 return ["nak"]
             self.ptp_target = target
