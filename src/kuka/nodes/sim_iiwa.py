@@ -1,14 +1,19 @@
 #!/usr/bin/env python3
-"""sim_iiwa: a simulated LBR iiwa speaking the KST protocol on TCP (kuka.sim_iiwa).
+"""sim_iiwa: a simulated LBR iiwa behaving as the KST server on TCP (kuka.sim_iiwa).
 
 Parameters (private): ~robot (LBR7R800 | LBR14R820), ~flange (media_flange, ...), ~host
 (127.0.0.1), ~port (30001; 0 = any free port), ~initial_joints (7 values [deg], default
 0, 30, 0, -60, 0, 60, 0: bent, every joint far from its limit), ~rate (1000 Hz motion
-integration), ~servo_step_limit (0.07 rad, as the real server), ~publish_commands (false;
+integration), ~strict (true: one client per run as the real application, which ends with
+`end`, after a dropped client or after ~accept_timeout without one; false: a fresh
+application for every client), ~accept_timeout (60 s; 0 = wait for ever), ~servo_start_delay
+(0.25 s between `startDirectServoJoints`' `done` and the active servo), ~publish_commands (false;
 true: every accepted servo `jp` is published on /sim_iiwa/command, sensor_msgs/JointState,
 header.stamp = its arrival wall time, position = the joints received [rad]: the end point of
 bench/bench_e2e_latency.py). Sets ~bound_port to the port
 actually bound. A bad parameter or a port in use is logged and the node exits with status 1.
+When the simulated application ends or stops answering, the node says so once (and how to
+restart) and keeps running, as the robot controller does.
 """
 
 import sys
@@ -34,13 +39,14 @@ def load_params(get_param):
         "port": get_param("~port", 30001),
         "initial_joints": get_param("~initial_joints", list(DEFAULT_INITIAL_JOINTS_DEG)),
         "rate": get_param("~rate", 1000.0),
-        "servo_step_limit": get_param("~servo_step_limit", 0.07),
+        "strict": get_param("~strict", True),
+        "accept_timeout": get_param("~accept_timeout", 60.0),
+        "servo_start_delay": get_param("~servo_start_delay", 0.25),
         "publish_commands": get_param("~publish_commands", False),
     }
-    if not isinstance(params["publish_commands"], bool):
-        raise SimIiwaParamError(
-            f"~publish_commands = {params['publish_commands']!r}: must be true or false"
-        )
+    for key in ("publish_commands", "strict"):
+        if not isinstance(params[key], bool):
+            raise SimIiwaParamError(f"~{key} = {params[key]!r}: must be true or false")
     for key in ("robot", "flange", "host"):
         if not isinstance(params[key], str) or not params[key]:
             raise SimIiwaParamError(f"~{key} = {params[key]!r}: must be a non-empty string")
@@ -54,7 +60,7 @@ def load_params(get_param):
         or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in q)
     ):
         raise SimIiwaParamError(f"~initial_joints = {q!r}: must be a list of 7 numbers [deg]")
-    for key in ("rate", "servo_step_limit"):
+    for key in ("rate", "accept_timeout", "servo_start_delay"):
         value = params[key]
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise SimIiwaParamError(f"~{key} = {value!r}: must be a number")
@@ -71,7 +77,9 @@ def make_server(params, fault=None):
         port=params["port"],
         initial_joints=np.radians(params["initial_joints"]),
         rate=params["rate"],
-        servo_step_limit=params["servo_step_limit"],
+        strict=params["strict"],
+        accept_timeout=params["accept_timeout"] or None,
+        servo_start_delay=params["servo_start_delay"],
         fault=fault,
     )
 
@@ -99,7 +107,18 @@ class SimIiwaNode:
         host, port = self.params["host"], self.server.port
         rospy.loginfo("sim_iiwa: parameters %s; listening on %s:%d", self.params, host, port)
         rospy.on_shutdown(self.server.stop)
-        rospy.spin()
+        reported = "waiting"
+        while not rospy.is_shutdown():
+            state = self.server.app_state
+            if state != reported and state in ("lost", "terminated"):
+                rospy.logwarn(
+                    "sim_iiwa: the KST application is %s (%s): it answers no client any more; "
+                    "restart sim_iiwa, as you would restart MatlabToolboxServer on the smartPAD",
+                    state,
+                    self.server.end_reason,
+                )
+            reported = state
+            rospy.sleep(0.2)
         self.server.stop()
 
 

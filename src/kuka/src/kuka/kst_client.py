@@ -2,9 +2,20 @@
 
 Protocol (docs/kst.md): plain TCP, the robot is the server (port 30001); one ASCII command per
 line ending "\\n", fields joined by "_", numbers rounded to 1e-4. Replies are `done`, `nak`,
-`interrupted` or values `v1_v2_..._vn_`. Every read has a timeout; a reply that is not the
-expected one raises KstProtocolError naming the command, a lost or silent connection raises
-KstConnectionError (and the client closes its socket: the stream is no longer in step).
+`interrupted` or values `v1_v2_..._vn_` (full-precision Java numbers). Every read has a
+timeout; a reply that is not the expected one raises KstProtocolError naming the command, a
+lost or silent connection raises KstConnectionError (the client then sends `end` and closes:
+the stream is no longer in step, and a server left without `end` never accepts again).
+What the real server forces on a client, and this one does:
+- only known commands are sent, never an empty line (the server answers neither: a read
+  would time out);
+- after `startDirectServoJoints` the server answers `done` before its servo is active and
+  drops targets sent in between: realTime_startDirectServoJoints() waits servo_start_wait
+  (0.5 s, KST's MATLAB client's wait) before it returns;
+- the connection ends with `end` (close(), and after any error); `end` also ends the server
+  application: a new connection needs MatlabToolboxServer restarted on the smartPAD, which
+  every connection error says (RESTART_HINT);
+- relVel is rounded to 1e-4 as sent and must be in (0, 1] after rounding.
 Joint positions are (7,) arrays in rad; the flange pose is x, y, z [mm], A, B, C [rad].
 """
 
@@ -16,6 +27,22 @@ import numpy as np
 
 N_JOINTS = 7
 LINE_LIMIT = 4096  # bytes; a longer reply is malformed
+SERVO_START_WAIT = 0.5  # s after startDirectServoJoints' `done` (KST's MATLAB client: 0.5)
+COMMANDS = (  # the whole vocabulary of this client (the prefix of each line)
+    "getJointsPositions",
+    "Eef_pos",
+    "jRelVel_",
+    "jp_",
+    "doPTPinJS",
+    "startDirectServoJoints",
+    "stopDirectServoJoints",
+    "end",
+)
+RESTART_HINT = (
+    "the KST server application serves one client per run: after an `end`, a dropped "
+    "connection or 60 s without a client it no longer answers; restart MatlabToolboxServer "
+    "on the smartPAD (with the simulator: restart sim_iiwa) before connecting again"
+)
 
 
 class KstError(Exception):
@@ -31,8 +58,24 @@ class KstConnectionError(KstError):
 
 
 def format_number(value):
-    """A number as the KST server reads it: rounded to 1e-4."""
+    """A number as this client sends it: rounded to 1e-4."""
     return f"{float(value):.4f}"
+
+
+def check_rel_vel(relVel):
+    """relVel as sent (rounded to 1e-4) in (0, 1], or ValueError naming the value."""
+    try:
+        rel = float(relVel)
+    except (TypeError, ValueError):
+        rel = float("nan")
+    if not (np.isfinite(rel) and 0.0 < rel <= 1.0):
+        raise ValueError(f"relVel = {relVel!r}: must be in (0, 1]")
+    if float(format_number(rel)) <= 0.0:
+        raise ValueError(
+            f"relVel = {relVel!r} is sent as {format_number(rel)} (rounded to 1e-4), which the "
+            "server refuses: must be at least 0.0001"
+        )
+    return float(format_number(rel))
 
 
 def check_joints(jpos, name="jpos", position_limits=None):
@@ -73,8 +116,10 @@ class KstClient:
     """One TCP connection to a KST server (the robot's MATLAB Toolbox Server or SimIiwaServer).
 
     host, port: the server; timeout [s]: every read; connect_timeout [s]: connect() retries
-    until then; ptp_timeout [s]: the wait for the end of a PTP motion. position_limits
-    (optional, (7,) rad): refuse joint targets beyond them before sending.
+    until then; ptp_timeout [s]: the wait for the end of a PTP motion; servo_start_wait [s]:
+    the pause after `startDirectServoJoints` (0 only for a server known to need none).
+    position_limits (optional, (7,) rad): refuse joint targets beyond them before sending.
+    sessions counts the connections made; a second one needs a restarted server application.
     """
 
     def __init__(
@@ -85,6 +130,7 @@ class KstClient:
         connect_timeout=10.0,
         ptp_timeout=120.0,
         position_limits=None,
+        servo_start_wait=SERVO_START_WAIT,
     ):
         for name, value in (
             ("timeout", timeout),
@@ -93,6 +139,10 @@ class KstClient:
         ):
             if not (np.isfinite(value) and value > 0):
                 raise ValueError(f"{name} = {value!r}: must be a positive number of seconds")
+        if not (np.isfinite(servo_start_wait) and 0.0 <= servo_start_wait <= 5.0):
+            raise ValueError(f"servo_start_wait = {servo_start_wait!r}: allowed [0, 5] s")
+        self.servo_start_wait = float(servo_start_wait)
+        self.sessions = 0
         if not (isinstance(port, int | np.integer) and 0 < port < 65536):
             raise ValueError(f"port = {port!r}: must be an integer in 1..65535")
         self.host, self.port = host, port
@@ -122,26 +172,35 @@ class KstClient:
                 if time.monotonic() + 0.1 >= deadline:
                     raise KstConnectionError(
                         f"cannot connect to the KST server {self.host}:{self.port} within "
-                        f"{self.connect_timeout} s: {e}"
+                        f"{self.connect_timeout} s: {e}; is MatlabToolboxServer running? "
+                        + RESTART_HINT
                     ) from e
                 time.sleep(0.1)
         # Small synchronous messages: without TCP_NODELAY, Nagle's algorithm can delay them.
         sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         sock.settimeout(self.timeout)
         self._sock, self._rx = sock, bytearray()
+        self.sessions += 1
 
     def close(self):
-        """Send `end` (if connected) and close; idempotent, never raises."""
-        if self._sock is None:
-            return
-        with contextlib.suppress(OSError):  # the server may already be gone
-            self._sock.sendall(b"end\n")
+        """Send `end` (if connected) and close; idempotent, never raises. On the real robot
+        `end` also ends the server application (restart it before the next connection)."""
         self._drop()
 
     def _drop(self):
+        """`end`, then close: a server left without `end` would never accept a client again."""
         sock, self._sock = self._sock, None
-        if sock is not None:
-            sock.close()
+        if sock is None:
+            return
+        with contextlib.suppress(OSError):  # the server may already be gone
+            sock.settimeout(0.5)
+            sock.sendall(b"end\n")
+        sock.close()
+
+    def _lost(self, message):
+        """Drop the connection (with `end`) and the error to raise, with the restart hint."""
+        self._drop()
+        return KstConnectionError(f"{message}; {RESTART_HINT}")
 
     def __enter__(self):
         self.connect()
@@ -152,13 +211,15 @@ class KstClient:
 
     # --- one exchange -----------------------------------------------------------------------
     def _send(self, command):
+        # The server answers neither an empty nor an unknown line: never send one.
+        if not command.startswith(COMMANDS) or "\n" in command or "\r" in command:
+            raise ValueError(f"{command!r} is not a KST command of this client {COMMANDS}")
         if self._sock is None:
             raise KstConnectionError(f"{command}: not connected to {self.host}:{self.port}")
         try:
             self._sock.sendall(command.encode("ascii") + b"\n")
         except OSError as e:
-            self._drop()
-            raise KstConnectionError(f"{command}: connection lost while sending: {e}") from e
+            raise self._lost(f"{command}: connection lost while sending: {e}") from e
 
     def _read_reply(self, command, timeout):
         """One reply line (without the newline) within `timeout` [s]."""
@@ -174,14 +235,11 @@ class KstClient:
                 self._sock.settimeout(remaining)
                 chunk = self._sock.recv(4096)
             except TimeoutError as e:
-                self._drop()
-                raise KstConnectionError(f"{command}: no reply within {timeout} s") from e
+                raise self._lost(f"{command}: no reply within {timeout} s") from e
             except OSError as e:
-                self._drop()
-                raise KstConnectionError(f"{command}: connection lost: {e}") from e
+                raise self._lost(f"{command}: connection lost: {e}") from e
             if not chunk:
-                self._drop()
-                raise KstConnectionError(f"{command}: the server closed the connection")
+                raise self._lost(f"{command}: the server closed the connection")
             self._rx += chunk
         line = bytes(self._rx[:end])
         del self._rx[: end + 1]
@@ -216,25 +274,23 @@ class KstClient:
     def movePTPJointSpace(self, jpos, relVel):
         """PTP to jpos (7,) [rad] at relVel in (0, 1] of the joint speed; blocks until the end."""
         q = check_joints(jpos, "jpos", self.position_limits)
-        try:
-            rel = float(relVel)
-        except (TypeError, ValueError):
-            rel = float("nan")
-        if not (np.isfinite(rel) and 0.0 < rel <= 1.0):
-            raise ValueError(f"relVel = {relVel!r}: must be in (0, 1]")
+        rel = check_rel_vel(relVel)
         self._command(f"jRelVel_{format_number(rel)}_")
         self._command(self._jp_command(q))
         self._command("doPTPinJS")  # accepted
         self._expect_done("doPTPinJS (motion end)", self.ptp_timeout)
 
     def realTime_startDirectServoJoints(self):
-        """Enter soft real-time joint servo (then sendJointsPositions, then stop)."""
+        """Enter soft real-time joint servo (then sendJointsPositions, then stop). Returns
+        servo_start_wait after the server's `done`, when its servo is active (see above)."""
         self._command("startDirectServoJoints")
+        time.sleep(self.servo_start_wait)
 
     def sendJointsPositions(self, jpos):
         """One servo step to jpos (7,) [rad]; waits for `done`. The server limits the step."""
         self._command(self._jp_command(check_joints(jpos, "jpos", self.position_limits)))
 
     def realTime_stopDirectServoJoints(self):
-        """Leave the joint servo."""
+        """Leave the joint servo: `done` at once, the robot stops where it is (it does not
+        close the remaining error to the last target)."""
         self._command("stopDirectServoJoints")

@@ -1,18 +1,28 @@
-"""A simulated LBR iiwa that speaks the KST protocol (docs/kst.md), so the real client is tested.
+"""A simulated LBR iiwa that behaves like the KST server (MatlabToolboxServer, KST 1.7).
 
-Joint positions are (7,) arrays in rad, in the model's joint order. A motion thread integrates
-the joints at `rate` [Hz] with the measured elapsed time, within model.position_limits and
-model.velocity_limits:
-- PTP (`jRelVel_v_`, `jp_..._`, `doPTPinJS`): synchronous in joint space, no acceleration
-  ramp: every joint moves at a constant speed so that all arrive together after
-  T = max_i |dq_i| / (v * vmax_i); the second `done` is sent at the end, in real time.
-- Servo (`startDirectServoJoints`, `jp_..._` ..., `stopDirectServoJoints`): each `jp` sets the
-  destination to the target clamped per joint to +-servo_step_limit around the current
-  position, answers `done` at once, and the joints move towards it at most at vmax.
-on_servo_command(target (7,) [rad], wall time [s, time.time()]), when set, is called in the
-protocol thread for every accepted servo `jp` (the end-to-end latency benchmark's end point).
-`nak` answers a target beyond the joint limits, NaN, a malformed or unknown command and a
-command in the wrong mode. The protocol runs in its own thread, one client at a time.
+The real server has two threads, and so has this one (docs/kst.md has the full table):
+- the reader (BackgroundTask; here kuka.sim_kst_session) reads each line into one command slot
+  and answers at once `getJointsPositions`, `jp_...` (stores the joint target, `done`) and
+  `stopDirectServoJoints` (`done` at once, in any mode; the servo then ends); `end` ends the
+  application; an empty or unknown line gets no answer;
+- the application's main thread (here _main_loop) takes `jRelVel_v_`, `Eef_pos`, `doPTPinJS`
+  and `startDirectServoJoints` from the slot only while no motion runs, so during a PTP or the
+  servo they get no answer (a later line overwrites them; the end of a PTP clears the slot).
+  An error in it (a number it cannot parse, a PTP at a relative velocity outside (0, 1] or
+  beyond a joint limit) answers `nak`. `doPTPinJS` answers `done` at once and `done` when the
+  motion ends; it moves to the last `jp` target (zeros if none) at the last jRelVel (0 if none:
+  `done` then `nak`). `startDirectServoJoints` answers `done` before the servo is active: after
+  servo_start_delay [s] the server copies the measured joints into its target (a `jp` that came
+  earlier is lost) and runs kuka.servo_law.servo_step every 1 ms towards the last `jp` target,
+  within the joint speed limits; a target beyond a joint limit ends the servo (assumed).
+Replies carry full-precision Double.toString numbers (kuka.java_numbers).
+Life cycle: strict (default) = the real application: it accepts one client within
+accept_timeout [s] (60) or terminates; a client that leaves without `end` leaves it `lost`
+(it never accepts again; a new connection is never answered); `end` terminates it (the port is
+closed). strict=False restarts the application after each client (for interactive use).
+Joint positions are (7,) arrays [rad]; PTP is synchronous in joint space at constant speed.
+on_servo_command(target (7,) [rad], wall time [s]) is called for every `jp` while the servo
+runs (the end-to-end latency benchmark's end point).
 """
 
 import socket
@@ -22,27 +32,34 @@ import time
 import numpy as np
 
 from kuka.dh import dh_fkine
-from kuka.kst_client import N_JOINTS, format_number
+from kuka.java_numbers import JavaNumberFormatError, java_double_to_string, java_parse_double
+from kuka.kst_client import N_JOINTS
 from kuka.rotations import rotation_to_abc
-from kuka.servo_law import (
-    servo_step,  # noqa: F401  (the law's public home: kuka.sim_iiwa.servo_step)
-)
+from kuka.servo_law import SERVO_CYCLE, servo_step
 from kuka.sim_kst_session import SimKstSession
 
 DEFAULT_INITIAL_JOINTS_DEG = (0.0, 30.0, 0.0, -60.0, 0.0, 60.0, 0.0)  # bent, far from limits
 FAULTS = ("nak_after", "drop_after", "mute_after")
+MAX_CATCH_UP = 50  # servo cycles applied at once after a late wake-up (50 ms)
+__all__ = ["DEFAULT_INITIAL_JOINTS_DEG", "SimIiwaError", "SimIiwaServer", "servo_step"]
 
 
 class SimIiwaError(Exception):
     """Bad construction parameter, or the server cannot bind its port."""
 
 
+class _CommandError(Exception):
+    """An exception of the server's main thread: answered `nak`."""
+
+
 class SimIiwaServer:
     """KST server of one simulated iiwa. port 0 picks a free port (read `port` after start()).
 
-    fault (tests only): {"nak_after": N} answers nak from the N-th command on (1-based, counted
-    over the server's life), {"drop_after": N} closes the connection at the N-th command,
-    {"mute_after": N} never answers from the N-th command on.
+    app_state: waiting (for the client) | connected | lost (a client left without `end`, or the
+    reader died on a number it could not parse: nothing is answered any more) | terminated.
+    fault (tests only): {"nak_after": N} answers nak from the N-th line on (1-based, counted
+    over the server's life), {"drop_after": N} closes the connection at the N-th line,
+    {"mute_after": N} never answers from the N-th line on.
     """
 
     def __init__(
@@ -51,8 +68,10 @@ class SimIiwaServer:
         host="127.0.0.1",
         port=30001,
         initial_joints=None,
+        strict=True,
+        accept_timeout=60.0,
+        servo_start_delay=0.25,
         rate=1000.0,
-        servo_step_limit=0.07,
         fault=None,
     ):
         q0 = np.radians(DEFAULT_INITIAL_JOINTS_DEG) if initial_joints is None else initial_joints
@@ -64,8 +83,10 @@ class SimIiwaServer:
             )
         if not (np.isfinite(rate) and 10.0 <= rate <= 10000.0):
             raise SimIiwaError(f"rate = {rate!r} Hz: allowed range [10, 10000]")
-        if not (np.isfinite(servo_step_limit) and 0.0 < servo_step_limit <= 0.5):
-            raise SimIiwaError(f"servo_step_limit = {servo_step_limit!r} rad: allowed (0, 0.5]")
+        if accept_timeout is not None and not (0.0 < accept_timeout <= 3600.0):
+            raise SimIiwaError(f"accept_timeout = {accept_timeout!r} s: allowed (0, 3600] or None")
+        if not (np.isfinite(servo_start_delay) and 0.0 <= servo_start_delay <= 5.0):
+            raise SimIiwaError(f"servo_start_delay = {servo_start_delay!r} s: allowed [0, 5]")
         if not (isinstance(port, int) and 0 <= port < 65536):
             raise SimIiwaError(f"port = {port!r}: allowed 0 (any free port) .. 65535")
         fault = dict(fault or {})
@@ -73,45 +94,62 @@ class SimIiwaServer:
         if unknown or any(not isinstance(n, int) or n < 1 for n in fault.values()):
             raise SimIiwaError(f"fault = {fault!r}: keys {FAULTS}, values integers >= 1")
         self.model, self.host, self._requested_port = model, host, port
-        self.rate, self.servo_step_limit, self.fault = float(rate), float(servo_step_limit), fault
-        self._lock = threading.Lock()
+        self.strict, self.accept_timeout = bool(strict), accept_timeout
+        self.servo_start_delay, self.rate, self.fault = float(servo_start_delay), rate, fault
+        self._cond = threading.Condition()
         self._stop = threading.Event()
         self._joints = q0.copy()
+        self._reset_application()
         self._mode = "idle"
-        self._servo_target = q0.copy()
-        self._ptp = None  # (start (7,), delta (7,), duration [s], elapsed [s]) while moving
-        self._ptp_done = threading.Event()
+        self.app_state = "waiting"
+        self.end_reason = ""
+        self._session = None
         self._listener = None
         self._threads = []
         self.port = None
         self.commands_received = 0
         self.clients_served = 0
-        self.last_servo_time = None  # time.monotonic() of the last servo `jp`
+        self.last_servo_time = None  # time.monotonic() of the last `jp` in servo mode
         self.on_servo_command = None  # callable(target (7,), arrival wall time [s]) or None
+
+    def _reset_application(self):
+        """The application's variables at its start: jpos zeros, jRelVel 0, empty slot."""
+        self._jpos = np.zeros(N_JOINTS)
+        self._jpos_time = None  # time.monotonic() of the last jp
+        self._rel_vel = 0.0
+        self._slot, self._slot_version = None, 0
+        self._servo_flag = self._servo_active = False
 
     # --- state read by tests and nodes (thread-safe copies) ---------------------------------
     @property
     def joints(self):
-        with self._lock:
+        with self._cond:
             return self._joints.copy()
 
     @property
     def mode(self):
-        with self._lock:
+        """idle | ptp | servo (the main thread's motion; servo also while starting)."""
+        with self._cond:
             return self._mode
+
+    @property
+    def servo_active(self):
+        with self._cond:
+            return self._servo_active
+
+    @property
+    def servo_target(self):
+        """The server's joint target (its jpos) [rad]."""
+        with self._cond:
+            return self._jpos.copy()
 
     @property
     def stopping(self):
         return self._stop.is_set()
 
-    @property
-    def servo_target(self):
-        with self._lock:
-            return self._servo_target.copy()
-
     # --- life cycle -------------------------------------------------------------------------
     def start(self):
-        """Bind, listen and start the protocol and motion threads."""
+        """Bind, listen and start the reader and main threads."""
         if self._listener is not None:
             return
         listener = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
@@ -127,8 +165,8 @@ class SimIiwaServer:
         listener.settimeout(0.1)
         self._listener, self.port = listener, listener.getsockname()[1]
         self._threads = [
-            threading.Thread(target=self._serve, name="sim_iiwa_kst", daemon=True),
-            threading.Thread(target=self._integrate, name="sim_iiwa_motion", daemon=True),
+            threading.Thread(target=self._serve, name="sim_iiwa_reader", daemon=True),
+            threading.Thread(target=self._main_loop, name="sim_iiwa_main", daemon=True),
         ]
         for t in self._threads:
             t.start()
@@ -136,12 +174,12 @@ class SimIiwaServer:
     def stop(self):
         """Stop the threads and close the sockets; idempotent."""
         self._stop.set()
+        with self._cond:
+            self._cond.notify_all()
         for t in self._threads:
             t.join(timeout=5.0)
         self._threads = []
-        if self._listener is not None:
-            self._listener.close()
-            self._listener = None
+        self._close_listener()
 
     def __enter__(self):
         self.start()
@@ -150,48 +188,99 @@ class SimIiwaServer:
     def __exit__(self, *exc):
         self.stop()
 
-    # --- protocol thread: one client at a time ----------------------------------------------
-    def _serve(self):
+    def _close_listener(self):
+        listener, self._listener = self._listener, None
+        if listener is not None:
+            listener.close()
+
+    def terminate(self, reason):
+        """End the application: the servo stops, a running PTP finishes, the port closes."""
+        with self._cond:
+            self.app_state, self.end_reason = "terminated", reason
+            self._servo_flag = False
+            self._cond.notify_all()
+        self._close_listener()
+
+    def _accept(self):
+        """The one client of this application run, or None (timeout: terminated; or stop)."""
+        deadline = None if self.accept_timeout is None else time.monotonic() + self.accept_timeout
         while not self._stop.is_set():
+            if deadline is not None and time.monotonic() > deadline:
+                self.terminate(f"no client within accept_timeout = {self.accept_timeout} s")
+                return None
             try:
                 conn, _ = self._listener.accept()
+                return conn
             except TimeoutError:
                 continue
             except OSError:
-                return
+                return None
+        return None
+
+    def _serve(self):
+        """The reader thread: one client per application run (strict: one in all)."""
+        while not self._stop.is_set() and (conn := self._accept()) is not None:
             self.clients_served += 1
-            with conn:
-                conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-                SimKstSession(self, conn).run()
-            with self._lock:  # a client that leaves mid-motion leaves the robot standing
-                self._mode, self._ptp = "idle", None
-                self._servo_target = self._joints.copy()
+            conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+            session = SimKstSession(self, conn)
+            with self._cond:
+                self.app_state, self._session = "connected", session
+            outcome = session.run()  # "end" | "closed" | "dead"
+            with self._cond:
+                self._session = None
+            if outcome == "dead":  # the Java reader thread died: the socket stays open, mute
+                self.app_state, self.end_reason = "lost", "reader died on a malformed number"
+                self._stop.wait()
+            conn.close()
+            if not self.strict:
+                self._restart_application()
+                continue
+            if outcome == "end":
+                self.terminate("`end` received")
+            else:  # the real reader spins on a closed socket and never accepts again
+                with self._cond:
+                    self.app_state, self.end_reason = "lost", "the client left without `end`"
+            return
 
-    # --- motion thread ----------------------------------------------------------------------
-    def _integrate(self):
-        period = 1.0 / self.rate
-        last = time.monotonic()
-        while not self._stop.is_set():
-            now = time.monotonic()
-            dt, last = min(now - last, 0.05), now
-            with self._lock:
-                if self._mode == "ptp" and self._ptp is not None:
-                    start, delta, duration, elapsed = self._ptp
-                    elapsed = min(elapsed + dt, duration)
-                    self._joints = start + delta * (elapsed / duration)
-                    self._ptp = (start, delta, duration, elapsed)
-                    if elapsed >= duration:
-                        self._joints = start + delta
-                        self._mode, self._ptp = "idle", None
-                        self._ptp_done.set()
-                elif self._mode == "servo":
-                    step = self.model.velocity_limits * dt
-                    self._joints += np.clip(self._servo_target - self._joints, -step, step)
-            time.sleep(max(0.0, period - (time.monotonic() - now)))
+    def _restart_application(self):
+        """strict=False: as if the operator restarted the application on the smartPAD."""
+        with self._cond:
+            self._servo_flag = False
+            self._cond.notify_all()
+            while self._mode != "idle" and not self._stop.is_set():
+                self._cond.wait(0.05)
+            self._reset_application()
+            self.app_state = "waiting"
 
-    # --- commands (called by the session with the parsed values) ----------------------------
+    # --- called by the reader (kuka.sim_kst_session) ----------------------------------------
+    def post(self, line):
+        """daCommand = line: the slot the main thread reads (a later line overwrites it)."""
+        with self._cond:
+            self._slot, self._slot_version = line, self._slot_version + 1
+            self._cond.notify_all()
+
+    def clear_slot(self):
+        with self._cond:
+            self._slot = None
+
+    def set_jpos(self, values):
+        """The first len(values) <= 7 joints of the target (a `jp` or `jf` line)."""
+        arrival, wall = time.monotonic(), time.time()
+        with self._cond:
+            self._jpos[: len(values)] = values
+            self._jpos_time = arrival
+            servo, target = self._mode == "servo", self._jpos.copy()
+            if servo:
+                self.last_servo_time = arrival
+        if servo and self.on_servo_command is not None:
+            self.on_servo_command(target, wall)
+
+    def stop_servo(self):
+        with self._cond:
+            self._servo_flag = False
+
     def values_reply(self, values):
-        return "".join(format_number(v) + "_" for v in values)
+        return "".join(java_double_to_string(v) + "_" for v in values)
 
     def joints_reply(self):
         return self.values_reply(self.joints)
@@ -200,57 +289,125 @@ class SimIiwaServer:
         T = dh_fkine(self.model, self.joints)
         return self.values_reply(np.concatenate([T[:3, 3] * 1000.0, rotation_to_abc(T[:3, :3])]))
 
-    def within_limits(self, q):
-        return self.model.within_limits(q)
+    def zeros_reply(self, count):
+        """Torques and forces: the simulation has none."""
+        return self.values_reply(np.zeros(count))
 
-    def begin_ptp(self, target, rel_vel):
-        """Start a PTP to target (7,) at rel_vel; False when not idle."""
-        with self._lock:
-            if self._mode != "idle":
-                return False
-            delta = target - self._joints
-            duration = float(np.max(np.abs(delta) / (rel_vel * self.model.velocity_limits)))
-            self._ptp_done.clear()
-            if duration <= 0.0:
-                self._ptp_done.set()
-                return True
-            self._mode, self._ptp = "ptp", (self._joints.copy(), delta, duration, 0.0)
-            return True
+    # --- the application's main thread ------------------------------------------------------
+    def _reply(self, text):
+        session = self._session
+        if session is not None:
+            session.send(text)
 
-    def wait_ptp(self):
-        """Block until the PTP ends; False if the server stops first."""
-        while not self._ptp_done.wait(0.05):
-            if self._stop.is_set():
-                return False
-        return True
+    def _take_command(self):
+        """The slot's main-thread command (taken out of the slot); None when shutting down."""
+        with self._cond:
+            while not self._done():
+                line = self._slot
+                if line is not None and _is_main_command(line):
+                    self._slot = None
+                    return line
+                seen = self._slot_version
+                while self._slot_version == seen and not self._done():
+                    self._cond.wait(0.1)
+            return None
 
-    def set_mode(self, old, new):
-        """Switch mode old -> new; False when the current mode is not old."""
-        with self._lock:
-            if self._mode != old:
-                return False
-            self._mode = new
-            self._servo_target = self._joints.copy()
-            return True
+    def _done(self):
+        return self._stop.is_set() or self.app_state == "terminated"
 
-    def set_servo_target(self, target):
-        """Servo destination = target clamped around the current joints; False if not servo."""
-        arrival = time.time()
-        with self._lock:
-            if self._mode != "servo":
-                return False
-            lim = self.servo_step_limit
-            self._servo_target = np.clip(target, self._joints - lim, self._joints + lim)
-            self.last_servo_time = time.monotonic()
-        if self.on_servo_command is not None:
-            self.on_servo_command(np.array(target, dtype=float), arrival)
-        return True
+    def _main_loop(self):
+        while not self._done():
+            line = self._take_command()
+            if line is None:
+                continue
+            try:
+                self._handle(line)
+            except _CommandError:
+                self._reply("nak")
 
-    def wait_servo_settled(self, timeout=2.0):
-        """Let the joints reach the last servo destination (at most 0.07 rad away)."""
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline and not self._stop.is_set():
-            with self._lock:
-                if np.allclose(self._joints, self._servo_target, atol=1e-9, rtol=0.0):
-                    return
-            time.sleep(0.001)
+    def _handle(self, line):
+        if line.startswith("startDirectServoJoints"):
+            self._run_servo()
+        elif line.startswith("doPTPinJS"):
+            self._run_ptp()
+        elif line.startswith("jRelVel"):
+            fields = [t for t in line.split("_") if t]
+            try:
+                value = java_parse_double(fields[1] if len(fields) > 1 else fields[0])
+            except JavaNumberFormatError as e:
+                raise _CommandError(str(e)) from e
+            with self._cond:
+                self._rel_vel = value
+            self._reply("done")
+        elif line.startswith(("Torques_ext_J", "Torques_m_J")):
+            self._reply(self.zeros_reply(N_JOINTS))
+        elif line == "Eef_pos":
+            self._reply(self.eef_reply())
+        elif line in ("Eef_force", "Eef_moment"):
+            self._reply(self.zeros_reply(3))
+
+    def _sleep_until(self, t):
+        while (left := t - time.monotonic()) > 0 and not self._stop.is_set():
+            time.sleep(min(left, 0.01))
+
+    def _run_servo(self):
+        with self._cond:
+            self._mode, self._servo_flag = "servo", True
+        self._reply("done")  # before the servo is active, as the real server
+        active_at = time.monotonic() + self.servo_start_delay
+        self._sleep_until(active_at)
+        with self._cond:  # the copy overwrites a target that came before it
+            if self._jpos_time is None or self._jpos_time < active_at:
+                self._jpos = self._joints.copy()
+            self._servo_active = True
+        max_step = self.model.velocity_limits * SERVO_CYCLE
+        t0, cycles = time.monotonic(), 0
+        while not self._stop.is_set():
+            time.sleep(1.0 / self.rate)
+            total = int((time.monotonic() - t0) / SERVO_CYCLE)
+            due, cycles = min(total - cycles, MAX_CATCH_UP), total
+            with self._cond:
+                if not self._servo_flag:
+                    break
+                q = self._joints
+                for _ in range(due):
+                    q = servo_step(q, self._jpos, max_step)
+                if not self.model.within_limits(q):  # refused destination: the servo ends
+                    self.end_reason = "servo destination beyond a joint limit: servo ended"
+                    break
+                self._joints = q
+        with self._cond:
+            self._mode, self._servo_active, self._servo_flag = "idle", False, False
+            self._cond.notify_all()
+
+    def _run_ptp(self):
+        self._reply("done")  # accepted
+        with self._cond:
+            target, rel_vel, start = self._jpos.copy(), self._rel_vel, self._joints.copy()
+        if not (0.0 < rel_vel <= 1.0):
+            raise _CommandError(f"setJointVelocityRel({rel_vel}): allowed (0, 1]")
+        if not self.model.within_limits(target):
+            raise _CommandError(f"PTP target {target.tolist()} beyond the joint limits")
+        delta = target - start
+        duration = float(np.max(np.abs(delta) / (rel_vel * self.model.velocity_limits)))
+        with self._cond:
+            self._mode = "ptp"
+        t0 = time.monotonic()
+        while not self._stop.is_set():
+            time.sleep(1.0 / self.rate)
+            s = 1.0 if duration <= 0 else min((time.monotonic() - t0) / duration, 1.0)
+            with self._cond:
+                self._joints = start + delta * s
+            if s >= 1.0:
+                break
+        with self._cond:
+            self._mode, self._slot = "idle", None  # the end of a PTP clears the slot
+            self._cond.notify_all()
+        self._reply("done")
+
+
+def _is_main_command(line):
+    """Lines the server's main thread acts on (all others are the reader's or ignored)."""
+    return line.startswith(
+        ("startDirectServoJoints", "doPTPinJS", "jRelVel", "Torques_ext_J", "Torques_m_J")
+    ) or line in ("Eef_pos", "Eef_force", "Eef_moment")

@@ -1,61 +1,62 @@
-"""One client connection of the simulated iiwa: reads KST command lines, answers each one.
+"""The reader thread of the simulated KST server (the real one's BackgroundTask), one client.
 
-The parsing and the answers live here, the motion in kuka.sim_iiwa.SimIiwaServer. Replies:
-`done`, `nak`, or values `v1_..._vn_`; `doPTPinJS` is answered `done` twice (accepted, ended).
+Every line (split at "\\n"; a trailing "\\r" is dropped, nothing else is stripped) first goes
+into the server's command slot (kuka.sim_iiwa.SimIiwaServer.post), then, by prefix, as the real
+reader does:
+- `end...`: ends the session (the server then terminates the application);
+- `jp_` (and `jpJP_`, `jpEEfP_`, `jpExT_`, `jpMT_`): up to 7 numbers into the joint target,
+  answered `done` (or the joints, the flange pose, zero torques); `jf_`: the same, no answer;
+- `stopDirectServoJoints...`: ends the servo, `done` at once in any mode;
+- `getJointsPositions...`: the measured joints;
+- `cArtixanPosition...`: `done` (Cartesian targets are not simulated);
+- anything else (an empty line, an unknown command, the main thread's commands): no answer
+  here; the main thread acts on its own commands from the slot.
+A number the reader cannot parse (Double.parseDouble) kills the real reader thread: from then
+on nothing is answered and the socket stays open (outcome "dead").
 """
 
-import numpy as np
+import threading
 
+from kuka.java_numbers import JavaNumberFormatError, java_parse_double, java_tokens
 from kuka.kst_client import N_JOINTS
 
-LINE_LIMIT = 1024  # bytes; the longest command (jp with 7 values) is about 80
+LINE_LIMIT = 65536  # bytes without a newline: treated as a broken client
+JP_REPLIES = ("jp_", "jpJP_", "jpEEfP_", "jpExT_", "jpMT_", "jpEEfFrelEEF_")
 
 
-def parse_numbers(fields, count):
-    """`count` finite floats from the fields, or None (malformed, NaN, inf)."""
-    if len(fields) != count:
-        return None
-    try:
-        values = np.array([float(f) for f in fields])
-    except ValueError:
-        return None
-    return values if np.all(np.isfinite(values)) else None
-
-
-def split_command(line):
-    """'jp_1_2_' -> ('jp', ['1', '2']); the trailing '_' of a command with values is optional."""
-    name, _, rest = line.partition("_")
-    fields = rest[:-1].split("_") if rest.endswith("_") else rest.split("_")
-    return name, ([] if rest == "" else fields)
+def parse_java_numbers(line, count):
+    """The first `count` numbers after the command name (StringTokenizer "_", parseDouble)."""
+    return [java_parse_double(t) for t in java_tokens(line)[1 : 1 + count]]
 
 
 class SimKstSession:
-    """Serves one connected socket until `end`, a disconnect, a fault or the server's stop."""
+    """Reads one connected socket until `end`, a disconnect, a fault or the server's stop."""
 
     def __init__(self, server, conn):
         self.server, self.conn = server, conn
         self.rx = bytearray()
-        self.rel_vel = None  # set by jRelVel
-        self.ptp_target = None  # set by jp while idle
+        self._send_lock = threading.Lock()
         conn.settimeout(0.1)
 
     def run(self):
+        """ "end" (the client sent `end`), "closed" (disconnect, fault) or "dead" (see above)."""
         while (line := self._read_line()) is not None:
             self.server.commands_received += 1
             n = self.server.commands_received
             fault = self.server.fault
             if n >= fault.get("drop_after", n + 1):
-                return
+                return "closed"
             if n >= fault.get("mute_after", n + 1):
                 continue
             if n >= fault.get("nak_after", n + 1):
-                replies = ["nak"]
-            elif line == "end":
-                return
-            else:
-                replies = self.handle(line)
-            if not self._send(replies):
-                return
+                self.send("nak")
+                continue
+            try:
+                if self.handle(line) == "end":
+                    return "end"
+            except JavaNumberFormatError:
+                return "dead"
+        return "closed"
 
     def _read_line(self):
         while (end := self.rx.find(b"\n")) < 0:
@@ -72,56 +73,53 @@ class SimKstSession:
             self.rx += chunk
         line = bytes(self.rx[:end])
         del self.rx[: end + 1]
-        return line.decode("ascii", errors="replace").strip()
+        return line.decode("latin-1").removesuffix("\r")
 
-    def _send(self, replies):
-        """Send each reply; a reply that is a callable is evaluated first (PTP's end)."""
+    def send(self, text):
+        """One reply line; False when the client is gone (the real server ignores that)."""
         try:
-            for reply in replies:
-                text = reply() if callable(reply) else reply
-                if text is None:
-                    return False
+            with self._send_lock:
                 self.conn.sendall(text.encode("ascii") + b"\n")
         except OSError:
             return False
         return True
 
     def handle(self, line):
-        """The reply lines to one command line."""
+        """Act on one line as the real reader does; "end" when the session must end."""
         server = self.server
-        name, fields = split_command(line)
-        if line == "getJointsPositions":
-            return [server.joints_reply()]
-        if line == "Eef_pos":
-            return [server.eef_reply()]
-        if name == "jRelVel":
-            values = parse_numbers(fields, 1)
-            if values is None or not 0.0 < values[0] <= 1.0:
-                return ["nak"]
-            self.rel_vel = float(values[0])
-            return ["done"]
-        if name == "jp":
-            target = parse_numbers(fields, N_JOINTS)
-            if target is None or not server.within_limits(target):
-                return ["nak"]
-            if server.mode == "servo":
-                return ["done" if server.set_servo_target(target) else "nak"]
-            if server.mode != "idle":
-                return ["nak"]
-            self.ptp_target = target
-            return ["done"]
-        if line == "doPTPinJS":
-            if self.ptp_target is None or self.rel_vel is None:
-                return ["nak"]
-            target, self.ptp_target = self.ptp_target, None
-            if not server.begin_ptp(target, self.rel_vel):
-                return ["nak"]
-            return ["done", lambda: "done" if server.wait_ptp() else None]
-        if line == "startDirectServoJoints":
-            return ["done" if server.set_mode("idle", "servo") else "nak"]
-        if line == "stopDirectServoJoints":
-            if server.mode != "servo":
-                return ["nak"]
-            server.wait_servo_settled()
-            return ["done" if server.set_mode("servo", "idle") else "nak"]
-        return ["nak"]
+        server.post(line)
+        if line.startswith("jf_"):
+            server.set_jpos(parse_java_numbers(line, N_JOINTS))
+            server.clear_slot()
+        elif line.startswith("end"):
+            return "end"
+        elif line.startswith("jp"):
+            prefix = next((p for p in JP_REPLIES if line.startswith(p)), None)
+            if prefix is not None:
+                server.set_jpos(parse_java_numbers(line, N_JOINTS))
+                server.clear_slot()
+                self.send(self._jp_reply(prefix))
+        elif line.startswith("cArtixanPosition"):
+            parse_java_numbers(line, 6)
+            server.clear_slot()
+            self.send("done")
+        elif line.startswith("stopDirectServoJoints"):
+            server.stop_servo()
+            server.clear_slot()
+            self.send("done")
+        elif line.startswith("getJointsPositions"):
+            server.clear_slot()
+            self.send(server.joints_reply())
+        return None
+
+    def _jp_reply(self, prefix):
+        server = self.server
+        if prefix == "jpJP_":
+            return server.joints_reply()
+        if prefix == "jpEEfP_":
+            return server.eef_reply()
+        if prefix == "jpEEfFrelEEF_":
+            return server.zeros_reply(3)
+        if prefix in ("jpExT_", "jpMT_"):
+            return server.zeros_reply(N_JOINTS)
+        return "done"

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from kuka.dh import dh_fkine
-from kuka.kst_client import KstClient, KstConnectionError, KstError, KstProtocolError
+from kuka.kst_client import COMMANDS, KstClient, KstConnectionError, KstError, KstProtocolError
 from kuka.robot_model import load_robot_model
 from kuka.rotations import rotation_to_abc
 from kuka.sim_iiwa import SimIiwaServer
@@ -84,18 +84,17 @@ def test_ptp_at_the_limit_never_goes_beyond(client, server):
     np.testing.assert_allclose(server.joints[1], target[1], atol=5e-5)
 
 
-def test_servo_steps_are_clamped_to_the_step_limit(client, server):
+def test_servo_streams_right_after_start_are_followed(client, server):
+    """The client waits for the server's servo to be active before it returns (behaviour 7)."""
     q0 = server.joints
+    started = time.monotonic()
     client.realTime_startDirectServoJoints()
-    assert server.mode == "servo"
-    far = q0 + np.array([0.5, -0.5, 0.0, 0.02, 0.0, 0.0, 0.0])
-    client.sendJointsPositions(far)
-    expected = q0 + np.array([0.07, -0.07, 0.0, 0.02, 0.0, 0.0, 0.0])
-    np.testing.assert_allclose(server.servo_target, expected, atol=5e-5)
-    wait_until(lambda: np.allclose(server.joints, expected, atol=5e-5))
+    assert time.monotonic() - started >= client.servo_start_wait
+    assert server.servo_active
+    target = q0 + np.array([0.03, -0.02, 0.0, 0.01, 0.0, 0.0, 0.0])
+    client.sendJointsPositions(target)  # at once: not lost
+    wait_until(lambda: np.allclose(server.joints, target, atol=1e-4))
     client.realTime_stopDirectServoJoints()
-    assert server.mode == "idle"
-    np.testing.assert_allclose(client.getJointsPositions(), expected, atol=5e-5)
 
 
 def test_servo_motion_honours_the_velocity_limit(client, server):
@@ -105,43 +104,99 @@ def test_servo_motion_honours_the_velocity_limit(client, server):
     target[6] += 0.07  # joint 7: 180 deg/s, so the step takes at least 0.07 / 3.14 s
     started = time.monotonic()
     client.sendJointsPositions(target)
-    wait_until(lambda: np.isclose(server.joints[6], target[6], atol=5e-5))
-    assert time.monotonic() - started >= 0.95 * 0.07 / MODEL.velocity_limits[6]
+    wait_until(lambda: np.isclose(server.joints[6], target[6], atol=1e-3))
+    assert time.monotonic() - started >= 0.95 * (0.07 - 1e-3) / MODEL.velocity_limits[6]
     client.realTime_stopDirectServoJoints()
 
 
-def test_servo_loop_tracks_a_moving_target(client, server):
+def test_servo_loop_tracks_a_moving_target_and_holds_it(client, server):
     q0 = server.joints
     client.realTime_startDirectServoJoints()
     target = q0.copy()
-    for k in range(1, 101):  # a ramp faster than joint 1 can follow
+    for k in range(1, 101):  # a ramp
         target[0] = q0[0] + 0.002 * k
         client.sendJointsPositions(target)
-        assert abs(server.servo_target[0] - server.joints[0]) <= 0.07 + 1e-9
-    for _ in range(5000):  # the loop keeps sending the latest target, as kuka_test.py does
-        if np.isclose(server.joints[0], target[0], atol=5e-5):
-            break
-        client.sendJointsPositions(target)
-    client.realTime_stopDirectServoJoints()  # waits for the last destination
-    np.testing.assert_allclose(server.joints, target, atol=5e-5)
+    deadline = time.monotonic() + 10.0
+    while np.max(np.abs(server.joints - np.round(target, 4))) > 5e-5:
+        assert time.monotonic() < deadline
+        client.sendJointsPositions(target)  # keeps sending the latest, as kuka_test.py does
+    client.realTime_stopDirectServoJoints()
+    np.testing.assert_allclose(client.getJointsPositions(), np.round(target, 4), atol=1e-4)
 
 
-def test_nak_for_a_target_beyond_the_limits_names_the_command(client, server):
+def test_stop_servo_is_done_in_any_mode_and_the_robot_stops_where_it_is(client, server):
+    client.realTime_stopDirectServoJoints()  # idle: done too
+    client.realTime_startDirectServoJoints()
+    far = server.joints
+    far[6] += 0.5
+    client.sendJointsPositions(far)
+    client.realTime_stopDirectServoJoints()
+    wait_until(lambda: server.mode == "idle")
+    assert server.joints[6] < far[6] - 0.1
+    client.movePTPJointSpace(server.joints, 0.5)  # the main thread answers again
+
+
+def test_ptp_beyond_the_limits_is_nak_after_it_was_accepted(client, server):
     target = server.joints
     target[3] = MODEL.position_limits[3] + 0.01
-    with pytest.raises(KstProtocolError, match=r"jp_.*'nak'"):
+    with pytest.raises(KstProtocolError, match=r"motion end.*'nak'"):
         client.movePTPJointSpace(target, 0.5)
     assert MODEL.within_limits(server.joints)
     assert client.connected  # a nak keeps the stream in step
-    client.realTime_startDirectServoJoints()
-    with pytest.raises(KstProtocolError, match="nak"):
-        client.sendJointsPositions(target)
-    client.realTime_stopDirectServoJoints()
+    client.getJointsPositions()
 
 
-def test_servo_step_outside_the_servo_mode_is_refused(client):
-    with pytest.raises(KstProtocolError, match="stopDirectServoJoints"):
+def test_rel_vel_is_rounded_and_validated_as_sent(server):
+    lines = []
+    with KstClient("127.0.0.1", server.port) as c:
+        original = c._send
+        c._send = lambda command: (lines.append(command), original(command))[1]
+        c.movePTPJointSpace(server.joints, 0.123456)
+        for rel_vel in (4e-5, 1e-9):  # would be sent as 0.0000: the server fails the PTP
+            with pytest.raises(ValueError, match=r"relVel.*0\.0000"):
+                c.movePTPJointSpace(server.joints, rel_vel)
+    assert lines[0] == "jRelVel_0.1235_"
+
+
+def test_the_client_sends_only_known_non_empty_commands(client, server):
+    from kuka.sim_kst_session import SimKstSession
+
+    seen = []
+    original = SimKstSession.handle
+    SimKstSession.handle = lambda self, line: (seen.append(line), original(self, line))[1]
+    try:
+        client.getJointsPositions()
+        client.getEEFPos()
+        client.movePTPJointSpace(server.joints, 0.5)
+        client.realTime_startDirectServoJoints()
+        client.sendJointsPositions(server.joints)
         client.realTime_stopDirectServoJoints()
+    finally:
+        SimKstSession.handle = original
+    assert seen and all(line.startswith(COMMANDS) for line in seen)
+    with pytest.raises(ValueError, match="not a KST command"):
+        client._send("")
+    with pytest.raises(ValueError, match="not a KST command"):
+        client._send("hello")
+
+
+def test_a_timeout_ends_the_session_with_end_and_names_the_restart(client, server):
+    client.realTime_startDirectServoJoints()
+    client.timeout = 0.3
+    with pytest.raises(KstConnectionError, match="smartPAD"):
+        client.getEEFPos()  # the server's main thread does not answer during the servo
+    assert not client.connected
+    wait_until(lambda: server.app_state == "terminated")  # `end` was sent, not a bare drop
+
+
+def test_reconnecting_to_a_used_server_says_restart_the_application(server):
+    with KstClient("127.0.0.1", server.port) as c:
+        c.getJointsPositions()
+    wait_until(lambda: server.app_state == "terminated")
+    c = KstClient("127.0.0.1", server.port, connect_timeout=0.3)
+    with pytest.raises(KstConnectionError, match="restart MatlabToolboxServer on the smartPAD"):
+        c.connect()
+    assert c.sessions == 0
 
 
 def test_client_validates_before_sending(client, server):
@@ -174,6 +229,8 @@ def test_constructor_validates_its_arguments():
         KstClient("127.0.0.1", 30001, timeout=0.0)
     with pytest.raises(ValueError, match="port"):
         KstClient("127.0.0.1", 70000)
+    with pytest.raises(ValueError, match="servo_start_wait"):
+        KstClient("127.0.0.1", 30001, servo_start_wait=-1.0)
 
 
 def test_nak_fault_raises_protocol_error(server):
@@ -188,7 +245,7 @@ def test_dropped_connection_raises_connection_error(server):
     server.fault = {"drop_after": 2}
     c = KstClient("127.0.0.1", server.port)
     c.connect()
-    c.realTime_startDirectServoJoints()
+    c.getJointsPositions()
     with pytest.raises(KstConnectionError, match="closed the connection"):
         c.sendJointsPositions(server.joints)
     assert not c.connected

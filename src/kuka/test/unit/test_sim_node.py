@@ -28,7 +28,9 @@ def test_defaults():
         "port": 30001,
         "initial_joints": [0.0, 30.0, 0.0, -60.0, 0.0, 60.0, 0.0],
         "rate": 1000.0,
-        "servo_step_limit": 0.07,
+        "strict": True,
+        "accept_timeout": 60.0,
+        "servo_start_delay": 0.25,
         "publish_commands": False,
     }
 
@@ -37,6 +39,9 @@ def test_server_is_built_from_the_parameters():
     params = node.load_params(getter({"port": 0, "initial_joints": [10, 20, 0, -30, 0, 40, 5]}))
     server = node.make_server(params)
     np.testing.assert_allclose(server.joints, np.radians([10, 20, 0, -30, 0, 40, 5]))
+    assert server.strict and server.accept_timeout == 60.0 and server.servo_start_delay == 0.25
+    lenient = node.make_server(node.load_params(getter({"strict": False, "accept_timeout": 0})))
+    assert not lenient.strict and lenient.accept_timeout is None
     server.start()
     try:
         assert server.port > 0
@@ -56,6 +61,8 @@ def test_server_is_built_from_the_parameters():
         ({"initial_joints": [0, 30, 0, -60, 0, 60, "x"]}, "~initial_joints"),
         ({"rate": "fast"}, "~rate"),
         ({"publish_commands": "yes"}, "~publish_commands"),
+        ({"strict": "yes"}, "~strict"),
+        ({"accept_timeout": "long"}, "~accept_timeout"),
     ],
 )
 def test_bad_parameter_names_itself(values, match):
@@ -69,6 +76,8 @@ def test_bad_parameter_names_itself(values, match):
         ({"robot": "LBR3"}, RobotModelError, "robot"),
         ({"initial_joints": [0, 130, 0, 0, 0, 0, 0]}, SimIiwaError, "initial_joints"),
         ({"rate": 0}, SimIiwaError, "rate"),
+        ({"accept_timeout": -1}, SimIiwaError, "accept_timeout"),
+        ({"servo_start_delay": 9}, SimIiwaError, "servo_start_delay"),
     ],
 )
 def test_bad_value_is_a_clear_error(values, error, match):
