@@ -1,8 +1,11 @@
 """KDL kinematics of iiwa_link_0 -> tool_tip: fkine, jacob0 and the IK of Appendix C.
 
-The chain is built from the modified DH table of kuka.robot_model (the same numbers as
-iiwa_models.yaml; the tests check it against kuka.dh and the generated URDF), then the tool:
-tool_tip = tool_length along the flange z, turned 180 deg about it (see tool_in_flange).
+The chain is built from the URDF joints of kuka.robot_model (iiwa_models.yaml), the same
+numbers and the same construction as the URDF that robot_state_publisher turns into tf
+(kuka.urdf): per joint a fixed origin, then the rotation about its axis; then the flange and
+the tool: tool_tip = tool_length along the flange z, turned 180 deg about it (see
+tool_in_flange). The tests check it against the DH table derived from the same joints
+(kuka.dh) and against the generated URDF.
 
 IK (Appendix C, "local" inverse kinematics): from the current joints, iterate
     dq = J+ W e + N dq0,    J+ = (WJ)^T ((WJ)(WJ)^T + lambda^2 I)^-1,    N = I - J+ (WJ)
@@ -87,18 +90,38 @@ def _numpy_to_frame(T):
     return kdl.Frame(R, kdl.Vector(*(float(x) for x in T[:3, 3])))
 
 
+def _translation(xyz):
+    T = np.eye(4)
+    T[:3, 3] = xyz
+    return T
+
+
+def _urdf_chain(model, tool):
+    """KDL chain iiwa_link_0 -> tool_tip from the URDF joints, as kdl_parser builds it: a fixed
+    segment to joint 1, then per joint its rotation about its axis and the origin of the next
+    joint (after joint 7: the flange, then the tool)."""
+    origins = model.urdf_joint_origins
+    flange = _translation([0.0, 0.0, model.flange_offset_a7 + model.flange_length])
+    tips = [*(_translation(xyz) for xyz in origins[1:]), flange @ tool]
+    chain = kdl.Chain()
+    chain.addSegment(
+        kdl.Segment(kdl.Joint(kdl.Joint.Fixed), _numpy_to_frame(_translation(origins[0])))
+    )
+    for axis, tip in zip(model.urdf_joint_axes, tips, strict=True):
+        joint = kdl.Joint(
+            "", kdl.Vector(), kdl.Vector(*(float(a) for a in axis)), kdl.Joint.RotAxis
+        )
+        chain.addSegment(kdl.Segment(joint, _numpy_to_frame(tip)))
+    return chain
+
+
 class Kinematics:
     """KDL chain of one iiwa (kuka.robot_model.RobotModel) to its tool tip."""
 
     def __init__(self, model, tool_length):
         self.model = model
         self.tool = tool_in_flange(tool_length)
-        self.chain = kdl.Chain()
-        alphas = [*model.dh_alpha[1:], 0.0]  # Craig: alpha_(i-1) precedes joint i
-        for alpha, d in zip(alphas, model.dh_d, strict=True):
-            tip = kdl.Frame(kdl.Vector(0.0, 0.0, float(d))) * kdl.Frame(kdl.Rotation.RotX(alpha))
-            self.chain.addSegment(kdl.Segment(kdl.Joint(kdl.Joint.RotZ), tip))
-        self.chain.addSegment(kdl.Segment(kdl.Joint(kdl.Joint.Fixed), _numpy_to_frame(self.tool)))
+        self.chain = _urdf_chain(model, self.tool)
         self._fk = kdl.ChainFkSolverPos_recursive(self.chain)
         self._jac = kdl.ChainJntToJacSolver(self.chain)
         self._q = kdl.JntArray(7)

@@ -1,6 +1,8 @@
-"""The LBR iiwa models of config/iiwa_models.yaml: DH, URDF origins, joint limits, in SI units.
+"""The LBR iiwa models of config/iiwa_models.yaml: URDF joints, derived DH, limits, in SI units.
 
 Everything that needs a joint limit (URDF, IK, workspace guard, simulated iiwa) reads it here.
+The geometry is described once, as URDF joints; the DH table is derived from it at load
+(kuka.dh.dh_from_urdf_joints).
 """
 
 from dataclasses import dataclass
@@ -8,6 +10,8 @@ from pathlib import Path
 
 import numpy as np
 import yaml
+
+from kuka.dh import DhDerivationError, dh_from_urdf_joints
 
 MODELS_FILE = Path(__file__).resolve().parents[2] / "config" / "iiwa_models.yaml"
 JOINT_NAMES = tuple(f"iiwa_joint_{i}" for i in range(1, 8))
@@ -23,8 +27,8 @@ class RobotModel:
 
     name: str
     flange: str
-    dh_alpha: np.ndarray  # alpha_(i-1) [rad]
-    dh_d: np.ndarray  # d_i [m]; d[6] includes the flange
+    dh_alpha: np.ndarray  # alpha_(i-1) [rad], derived from the URDF joints
+    dh_d: np.ndarray  # d_i [m], derived; d[6] includes the flange
     urdf_joint_origins: np.ndarray  # (7, 3) [m]
     urdf_joint_axes: np.ndarray  # (7, 3)
     flange_offset_a7: float  # link 7 -> A7 flange [m]
@@ -53,15 +57,22 @@ def load_robot_model(robot="LBR7R800", flange="media_flange", path=MODELS_FILE):
         raise RobotModelError(f"flange = {flange!r}: allowed values {sorted(flanges)}")
     m = models[robot]
     flange_length = float(flanges[flange])
-    d = np.array(m["dh"]["d"], dtype=float)
+    origins = np.array(m["urdf_joint_origins"], dtype=float)
+    axes = np.array(m["urdf_joint_axes"], dtype=float)
+    if origins.shape != (7, 3) or axes.shape != (7, 3):
+        raise RobotModelError(f"{path}: {robot}: urdf_joint_origins and axes must be 7 x 3")
+    try:
+        alpha, d = dh_from_urdf_joints(origins, axes, float(m["flange_offset_a7"]))
+    except DhDerivationError as e:
+        raise RobotModelError(f"{path}: {robot}: no DH table for these URDF joints: {e}") from e
     d[6] += flange_length
     return RobotModel(
         name=robot,
         flange=flange,
-        dh_alpha=np.radians(m["dh"]["alpha_deg"]),
+        dh_alpha=alpha,
         dh_d=d,
-        urdf_joint_origins=np.array(m["urdf_joint_origins"], dtype=float),
-        urdf_joint_axes=np.array(m["urdf_joint_axes"], dtype=float),
+        urdf_joint_origins=origins,
+        urdf_joint_axes=axes,
         flange_offset_a7=float(m["flange_offset_a7"]),
         flange_length=flange_length,
         position_limits=np.radians(m["position_limits_deg"]),

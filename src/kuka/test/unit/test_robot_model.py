@@ -1,9 +1,13 @@
-"""config/iiwa_models.yaml loads into consistent SI models."""
+"""config/iiwa_models.yaml loads into consistent SI models; the URDF joints are the one source."""
 
 import numpy as np
 import pytest
+import yaml
 
-from kuka.robot_model import RobotModelError, load_robot_model
+from kuka.dh import dh_fkine
+from kuka.kinematics import Kinematics, tool_in_flange
+from kuka.robot_model import MODELS_FILE, RobotModelError, load_robot_model
+from kuka.urdf import make_urdf
 
 
 @pytest.mark.parametrize("robot", ["LBR7R800", "LBR14R820"])
@@ -28,3 +32,49 @@ def test_limits_are_converted_to_radians():
 def test_unknown_names_are_refused_by_name(robot, flange, key):
     with pytest.raises(RobotModelError, match=key):
         load_robot_model(robot, flange)
+
+
+@pytest.mark.parametrize(
+    ("robot", "d"),
+    [
+        ("LBR7R800", [0.34, 0, 0.40, 0, 0.40, 0, 0.126]),
+        ("LBR14R820", [0.36, 0, 0.42, 0, 0.40, 0, 0.126]),
+    ],
+)
+def test_the_dh_table_derived_from_the_urdf_joints_is_kukas(robot, d):
+    m = load_robot_model(robot, "none")
+    np.testing.assert_allclose(np.degrees(m.dh_alpha), [0, -90, 90, 90, -90, -90, 90], atol=1e-9)
+    np.testing.assert_allclose(m.dh_d, d, atol=1e-12)
+    assert load_robot_model(robot, "media_flange").dh_d[6] == pytest.approx(0.126 + 0.035)
+
+
+def edited_models(tmp_path, edit):
+    data = yaml.safe_load(MODELS_FILE.read_text(encoding="utf-8"))
+    edit(data["models"]["LBR7R800"])
+    path = tmp_path / "iiwa_models.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    return path
+
+
+def test_one_edit_of_the_urdf_joints_changes_dh_kdl_and_urdf_together(tmp_path):
+    def longer_upper_arm(m):
+        m["urdf_joint_origins"][2][2] += 0.01  # joint 3 sits 10 mm higher
+
+    base = load_robot_model("LBR7R800", "media_flange")
+    edited = load_robot_model("LBR7R800", "media_flange", edited_models(tmp_path, longer_upper_arm))
+    assert edited.dh_d[2] == pytest.approx(base.dh_d[2] + 0.01)
+    q = np.radians([10, 40, -20, -70, 15, 50, 30])
+    for model_fk in (lambda m: dh_fkine(m, q), lambda m: Kinematics(m, 0.2).fkine(q)):
+        assert not np.allclose(model_fk(edited), model_fk(base), atol=1e-3)
+    np.testing.assert_allclose(
+        Kinematics(edited, 0.2).fkine(q), dh_fkine(edited, q, tool_in_flange(0.2)), atol=1e-12
+    )
+    assert 'xyz="0 0.0105 0.2175"' in make_urdf(edited, 0.2, 0.005)
+
+
+def test_urdf_joints_without_a_dh_form_are_refused(tmp_path):
+    def offset_wrist(m):
+        m["urdf_joint_origins"][5][0] = 0.02  # joint 6 off the arm's plane: a != 0
+
+    with pytest.raises(RobotModelError, match="no DH table"):
+        load_robot_model("LBR7R800", "none", edited_models(tmp_path, offset_wrist))
