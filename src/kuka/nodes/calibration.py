@@ -6,6 +6,13 @@ workspace. The tool keeps the home orientation (z down, x along the centre line)
 starts from the home joints and the motion is a PTP at velocity_ptp
 (kuka.calibration_pose, shared with kuka_test.py's ~calibration_position). Without x y z the
 position of config/calibration.yaml is used.
+
+KST session: this is a KST client of its own. It ends its session with `end`, which on the
+robot also ends the MatlabToolboxServer application (and the simulated sim_iiwa, strict): before
+kuka_test.py (or full_system.launch) connects, restart the application on the smartPAD (or
+sim_iiwa). The start-up that needs no restart is kuka_test.py's own calibration move
+(~calibration_position, full_system.launch camera_calibration:=true): one session for the
+calibration move, the camera calibration, homing and teleoperation.
 """
 
 import argparse
@@ -24,9 +31,17 @@ from kuka.home import HomeError
 from kuka.kst_client import KstClient, KstError
 from kuka.setup_ros import SetupError, load_teleop
 
+SESSION_ENDED = (
+    "calibration: KST session ended with `end`, which ends the MatlabToolboxServer application: "
+    "restart it on the smartPAD (simulation: restart sim_iiwa) before starting kuka_test.py"
+)
+
 
 def parse_args(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(
+        description=__doc__.splitlines()[0],
+        epilog="It ends the KST server application (`end`): restart it before kuka_test.py.",
+    )
     p.add_argument(
         "xyz",
         type=float,
@@ -56,6 +71,7 @@ def main(argv=None):
         with KstClient(args.robot_ip, args.port, position_limits=teleop.model.position_limits) as c:
             c.movePTPJointSpace(q, teleop.config.velocity_ptp)
             print(f"calibration: tool tip at {np.round(position * 1000, 2).tolist()} mm")
+        print(SESSION_ENDED)
     except (ConfigError, SetupError, HomeError, CalibrationError, KstError, ValueError) as e:
         print(f"calibration: {e}", file=sys.stderr)
         return 1

@@ -64,5 +64,9 @@ def test_calibration_help_and_move():
         )
         assert result.returncode == 0, result.stderr
         T = teleop.kinematics.fkine(server.joints)
+        # it ended the server application, and says what to restart before kuka_test.py
+        assert server.app_state == "terminated"
+        assert "restart it on the smartPAD" in result.stdout
+    assert "restart it before kuka_test.py" in " ".join(help_text.split())
     np.testing.assert_allclose(T[:3, 3], [0.6, -0.15, 0.35], atol=1e-3)
     np.testing.assert_allclose(T[:3, 2], [0, 0, -1], atol=1e-3)
