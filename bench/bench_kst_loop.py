@@ -4,7 +4,12 @@ Each run: startDirectServoJoints, then back-to-back sendJointsPositions (a slow 
 for DURATION seconds, then stopDirectServoJoints. Measures the loop rate [Hz] and the latency of
 one sendJointsPositions round trip (p50, p99, max) [us]. The baseline sends the same commands the
 way iiwaPy3's socket wrapper does (one send(), one recv(1024) per reply, no TCP_NODELAY, no
-timeout, no framing). Writes docs/bench/kst_loop.md.
+timeout, no framing, the extra empty line after each jp, 0.3 s after starting the servo).
+Then the tracking of the KST servo law (kuka.servo_law, as the strict simulator runs it):
+commanded vs measured joints for a 1 rad/s ramp and a 0.01 rad step, over the socket, and the
+law's own figures (no socket). The server runs lenient (strict=False: a fresh application per
+client, as restarting it on the smartPAD) because every round is a new client.
+Writes docs/bench/kst_loop.md, with the load average.
 
 Run: scripts/env.sh python bench/bench_kst_loop.py [--duration 10]
 """
@@ -20,6 +25,7 @@ import numpy as np
 
 from kuka.kst_client import KstClient
 from kuka.robot_model import load_robot_model
+from kuka.servo_law import SERVO_CYCLE, servo_step
 from kuka.sim_iiwa import SimIiwaServer
 
 OUT = Path(__file__).resolve().parents[1] / "docs" / "bench" / "kst_loop.md"
@@ -39,9 +45,10 @@ class IiwaPy3StyleClient:
 
     def realTime_startDirectServoJoints(self):
         self._exchange("startDirectServoJoints")
+        time.sleep(0.3)
 
     def sendJointsPositions(self, jpos):
-        self._exchange("jp_" + "".join(f"{v:.4f}_" for v in jpos))
+        self._exchange("jp_" + "".join(f"{v:.4f}_" for v in jpos) + "\n")
 
     def realTime_stopDirectServoJoints(self):
         self._exchange("stopDirectServoJoints")
@@ -71,9 +78,52 @@ def run_loop(client, q0, duration):
 
 def serve(port_queue, stop_event):
     """The simulated iiwa in its own process (as the robot is another machine: no shared GIL)."""
-    with SimIiwaServer(load_robot_model("LBR7R800", "media_flange"), port=0) as server:
+    model = load_robot_model("LBR7R800", "media_flange")
+    with SimIiwaServer(model, port=0, strict=False) as server:
         port_queue.put((server.port, server.joints, server.rate))
         stop_event.wait()
+
+
+def law_figures(velocity_limit):
+    """The servo law alone: steady lag behind ramps [rad], and the time [s] to close 1e-3 ->
+    1e-4 rad, one cycle per SERVO_CYCLE, within the joint's velocity limit."""
+    lags = {}
+    for speed in (0.1, 0.5, 1.0, 1.5):
+        q = 0.0
+        for k in range(1, 3001):
+            q = float(servo_step(q, speed * k * SERVO_CYCLE, velocity_limit * SERVO_CYCLE))
+        lags[speed] = speed * 3001 * SERVO_CYCLE - q  # when the next target arrives
+    q, cycles = 0.0, 0
+    while 1e-3 - q > 1e-4:
+        q, cycles = float(servo_step(q, 1e-3)), cycles + 1
+    return lags, cycles * SERVO_CYCLE
+
+
+def tracking(port, q0):
+    """Over the socket: ramp lag [rad] (1 rad/s on joint 7, measured every 10th command, as
+    kuka_test does) and the step response times [s] of a 0.01 rad step on joint 1."""
+    with KstClient("127.0.0.1", port) as c:
+        c.realTime_startDirectServoJoints()
+        lags, t0, k = [], time.perf_counter(), 0
+        while (t := time.perf_counter() - t0) < 2.0:
+            q = q0.copy()
+            q[6] += 1.0 * t
+            c.sendJointsPositions(q)
+            k += 1
+            if k % 10 == 0 and t > 0.5:
+                lags.append(q[6] - c.getJointsPositions()[6])
+        start = c.getJointsPositions()
+        target = start.copy()
+        target[0] += 0.01
+        times, t0 = {}, time.perf_counter()
+        while len(times) < 3 and time.perf_counter() - t0 < 5.0:
+            c.sendJointsPositions(target)
+            error = abs(np.round(target[0], 4) - c.getJointsPositions()[0])
+            for tol in (1e-3, 1e-4, 5e-5):
+                if error < tol and tol not in times:
+                    times[tol] = time.perf_counter() - t0
+        c.realTime_stopDirectServoJoints()
+    return np.array(lags), times
 
 
 def figures(rate, lat):
@@ -104,6 +154,7 @@ def main():
     elapsed = dict.fromkeys(names, 0.0)
     try:
         port, q0, sim_rate = port_queue.get(timeout=30.0)
+        ramp_lags, step_times = tracking(port, q0)
         # Interleaved rounds of 1 s, so a load change on the shared machine hits both clients.
         for _ in range(max(1, round(args.duration))):
             for name in names:
@@ -118,7 +169,10 @@ def main():
     finally:
         stop_event.set()
         process.join(timeout=10.0)
+    load = Path("/proc/loadavg").read_text().split()[:3]
     results = {n: figures(counts[n] / elapsed[n], np.concatenate(latencies[n])) for n in names}
+    model = load_robot_model("LBR7R800", "media_flange")
+    law_lags, close_time = law_figures(model.velocity_limits[6])
     (ours, base) = results.values()
     ratio = ours["rate_hz"] / base["rate_hz"]
     lines = [
@@ -127,7 +181,8 @@ def main():
         f"Machine: {platform.machine()}, Python {platform.python_version()}, "
         f"{args.duration:.0f} s per client in interleaved 1 s rounds, simulated server in its "
         f"own process at {sim_rate:.0f} Hz, "
-        f"{time.strftime('%Y-%m-%d %H:%M')}. Shared machine: figures are provisional.",
+        f"{time.strftime('%Y-%m-%d %H:%M')}, load average {' '.join(load)} (2 cores, shared "
+        "by 8 engineers: figures are provisional).",
         "",
         "| client | rate [Hz] | p50 [us] | p99 [us] | max [us] | steps |",
         "|---|---|---|---|---|---|",
@@ -152,6 +207,31 @@ def main():
         "profiled) and stays an order of magnitude above the 500 Hz target. On the real robot "
         "the round trip is bounded by the controller's Java server (a 1 ms servo cycle), "
         "not by the client.",
+        "",
+        "### Tracking with the KST servo law (strict simulator, kuka.servo_law)",
+        "",
+        "Each 1 ms the server moves a joint by f(dj) = 0.07 sign(dj) (1 - exp(-(dj/0.0525)^2)) "
+        "towards its last target (KST 1.7 MatlabToolboxServer.java).",
+        "",
+        "| figure | the law alone | measured over the socket |",
+        "|---|---|---|",
+        f"| lag behind a 1 rad/s ramp (joint 7) [mrad] | {law_lags[1.0] * 1e3:.2f} "
+        f"| median {np.median(ramp_lags) * 1e3:.2f}, p95 {np.percentile(ramp_lags, 95) * 1e3:.2f}"
+        f" ({ramp_lags.size} samples) |",
+        f"| lag at 0.1 / 0.5 / 1.5 rad/s [mrad] | {law_lags[0.1] * 1e3:.2f} / "
+        f"{law_lags[0.5] * 1e3:.2f} / {law_lags[1.5] * 1e3:.2f} | - |",
+        f"| closing 1e-3 -> 1e-4 rad [s] | {close_time:.3f} | - |",
+        "| 0.01 rad step on joint 1: error < 1e-3 / 1e-4 / 5e-5 rad after [s] | - | "
+        + " / ".join(
+            f"{step_times[t]:.3f}" if t in step_times else "> 5" for t in (1e-3, 1e-4, 5e-5)
+        )
+        + " |",
+        "",
+        "Reading: the lag grows as the square root of the speed (f is quadratic near 0), so a "
+        "slow motion is followed closely in relative terms but never exactly; a commanded "
+        "pose is reached to 1e-4 rad only about 0.4 s after the last target change (the "
+        "wire rounds targets to 1e-4 rad anyway). The tool tip lags the commanded one by "
+        "about the arm's lever times the joint lag (~1 mm per 1.6 mrad at 0.6 m).",
         "",
     ]
     text = "\n".join(lines)

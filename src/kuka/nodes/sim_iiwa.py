@@ -107,7 +107,7 @@ class SimIiwaNode:
         host, port = self.params["host"], self.server.port
         rospy.loginfo("sim_iiwa: parameters %s; listening on %s:%d", self.params, host, port)
         rospy.on_shutdown(self.server.stop)
-        reported = "waiting"
+        reported, servo_reported = "waiting", ""
         while not rospy.is_shutdown():
             state = self.server.app_state
             if state != reported and state in ("lost", "terminated"):
@@ -118,6 +118,9 @@ class SimIiwaNode:
                     self.server.end_reason,
                 )
             reported = state
+            if self.server.servo_end_reason != servo_reported:
+                servo_reported = self.server.servo_end_reason
+                rospy.logwarn("sim_iiwa: the servo ended: %s", servo_reported)
             rospy.sleep(0.2)
         self.server.stop()
 

@@ -102,7 +102,8 @@ class SimIiwaServer:
         self._reset_application()
         self._mode = "idle"
         self.app_state = "waiting"
-        self.end_reason = ""
+        self.end_reason = ""  # why the application ended or stopped answering
+        self.servo_end_reason = ""  # why the last servo ended other than by a stop
         self._session = None
         self._listener = None
         self._threads = []
@@ -324,6 +325,9 @@ class SimIiwaServer:
                 self._handle(line)
             except _CommandError:
                 self._reply("nak")
+            except Exception as e:  # the real main loop's catch-all: nak, and go on
+                self.servo_end_reason = f"main thread error: {e!r}"
+                self._reply("nak")
 
     def _handle(self, line):
         if line.startswith("startDirectServoJoints"):
@@ -353,13 +357,22 @@ class SimIiwaServer:
     def _run_servo(self):
         with self._cond:
             self._mode, self._servo_flag = "servo", True
-        self._reply("done")  # before the servo is active, as the real server
-        active_at = time.monotonic() + self.servo_start_delay
-        self._sleep_until(active_at)
-        with self._cond:  # the copy overwrites a target that came before it
-            if self._jpos_time is None or self._jpos_time < active_at:
-                self._jpos = self._joints.copy()
-            self._servo_active = True
+        try:
+            self._reply("done")  # before the servo is active, as the real server
+            active_at = time.monotonic() + self.servo_start_delay
+            self._sleep_until(active_at)
+            with self._cond:  # the copy overwrites a target that came before it
+                if self._jpos_time is None or self._jpos_time < active_at:
+                    self._jpos = self._joints.copy()
+                self._servo_active = True
+            self._servo_loop()
+        finally:
+            with self._cond:
+                self._mode, self._servo_active, self._servo_flag = "idle", False, False
+                self._cond.notify_all()
+
+    def _servo_loop(self):
+        """The server's direct-servo loop: the law once per elapsed 1 ms cycle."""
         max_step = self.model.velocity_limits * SERVO_CYCLE
         t0, cycles = time.monotonic(), 0
         while not self._stop.is_set():
@@ -368,17 +381,14 @@ class SimIiwaServer:
             due, cycles = min(total - cycles, MAX_CATCH_UP), total
             with self._cond:
                 if not self._servo_flag:
-                    break
+                    return
                 q = self._joints
                 for _ in range(due):
                     q = servo_step(q, self._jpos, max_step)
                 if not self.model.within_limits(q):  # refused destination: the servo ends
-                    self.end_reason = "servo destination beyond a joint limit: servo ended"
-                    break
+                    self.servo_end_reason = "a servo destination beyond a joint limit"
+                    return
                 self._joints = q
-        with self._cond:
-            self._mode, self._servo_active, self._servo_flag = "idle", False, False
-            self._cond.notify_all()
 
     def _run_ptp(self):
         self._reply("done")  # accepted
