@@ -290,6 +290,22 @@ class KstClient:
         """One servo step to jpos (7,) [rad]; waits for `done`. The server limits the step."""
         self._command(self._jp_command(check_joints(jpos, "jpos", self.position_limits)))
 
+    def servo_hold(self, jpos, tolerance=1e-4, timeout=3.0, measure_every=10):
+        """Keep sending jpos (7,) [rad] until the measured joints are within tolerance [rad]
+        of it as sent (rounded to 1e-4), or timeout [s]; returns the last measured joints.
+        The KST servo law closes small errors slowly (1e-3 -> 1e-4 rad takes ~0.35 s) and
+        stopDirectServoJoints stops the robot where it is: hold before stopping to arrive."""
+        q = np.round(check_joints(jpos, "jpos", self.position_limits), 4)
+        deadline = time.monotonic() + timeout
+        count = 0
+        while True:
+            self.sendJointsPositions(q)
+            count += 1
+            if count % measure_every == 0 or time.monotonic() > deadline:
+                measured = self.getJointsPositions()
+                if np.max(np.abs(measured - q)) <= tolerance or time.monotonic() > deadline:
+                    return measured
+
     def realTime_stopDirectServoJoints(self):
         """Leave the joint servo: `done` at once, the robot stops where it is (it does not
         close the remaining error to the last target)."""

@@ -124,6 +124,16 @@ def test_servo_loop_tracks_a_moving_target_and_holds_it(client, server):
     np.testing.assert_allclose(client.getJointsPositions(), np.round(target, 4), atol=1e-4)
 
 
+def test_servo_hold_arrives_before_the_stop(client, server):
+    client.realTime_startDirectServoJoints()
+    target = server.joints
+    target[0] += 0.02
+    measured = client.servo_hold(target, tolerance=1e-4, timeout=10.0)
+    assert np.max(np.abs(measured - np.round(target, 4))) <= 1e-4
+    client.realTime_stopDirectServoJoints()
+    np.testing.assert_allclose(server.joints, target, atol=1.5e-4)
+
+
 def test_stop_servo_is_done_in_any_mode_and_the_robot_stops_where_it_is(client, server):
     client.realTime_stopDirectServoJoints()  # idle: done too
     client.realTime_startDirectServoJoints()
