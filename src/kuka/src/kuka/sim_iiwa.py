@@ -5,7 +5,7 @@ The real server has two threads, and so has this one (docs/kst.md has the full t
   and answers at once `getJointsPositions`, `jp_...` (stores the joint target, `done`) and
   `stopDirectServoJoints` (`done` at once, in any mode; the servo then ends); `end` ends the
   application; an empty or unknown line gets no answer;
-- the application's main thread (here _main_loop) takes `jRelVel_v_`, `Eef_pos`, `doPTPinJS`
+- the application's main thread (kuka.sim_kst_main) takes `jRelVel_v_`, `Eef_pos`, `doPTPinJS`
   and `startDirectServoJoints` from the slot only while no motion runs, so during a PTP or the
   servo they get no answer (a later line overwrites them; the end of a PTP clears the slot).
   An error in it (a number it cannot parse, a PTP at a relative velocity outside (0, 1] or
@@ -32,15 +32,15 @@ import time
 import numpy as np
 
 from kuka.dh import dh_fkine
-from kuka.java_numbers import JavaNumberFormatError, java_double_to_string, java_parse_double
+from kuka.java_numbers import java_double_to_string
 from kuka.kst_client import N_JOINTS
 from kuka.rotations import rotation_to_abc
-from kuka.servo_law import SERVO_CYCLE, servo_step
+from kuka.servo_law import servo_step
+from kuka.sim_kst_main import KstMainThread
 from kuka.sim_kst_session import SimKstSession
 
 DEFAULT_INITIAL_JOINTS_DEG = (0.0, 30.0, 0.0, -60.0, 0.0, 60.0, 0.0)  # bent, far from limits
 FAULTS = ("nak_after", "drop_after", "mute_after")
-MAX_CATCH_UP = 50  # servo cycles applied at once after a late wake-up (50 ms)
 __all__ = ["DEFAULT_INITIAL_JOINTS_DEG", "SimIiwaError", "SimIiwaServer", "servo_step"]
 
 
@@ -48,11 +48,7 @@ class SimIiwaError(Exception):
     """Bad construction parameter, or the server cannot bind its port."""
 
 
-class _CommandError(Exception):
-    """An exception of the server's main thread: answered `nak`."""
-
-
-class SimIiwaServer:
+class SimIiwaServer(KstMainThread):
     """KST server of one simulated iiwa. port 0 picks a free port (read `port` after start()).
 
     app_state: waiting (for the client) | connected | lost (a client left without `end`, or the
@@ -293,131 +289,3 @@ class SimIiwaServer:
     def zeros_reply(self, count):
         """Torques and forces: the simulation has none."""
         return self.values_reply(np.zeros(count))
-
-    # --- the application's main thread ------------------------------------------------------
-    def _reply(self, text):
-        session = self._session
-        if session is not None:
-            session.send(text)
-
-    def _take_command(self):
-        """The slot's main-thread command (taken out of the slot); None when shutting down."""
-        with self._cond:
-            while not self._done():
-                line = self._slot
-                if line is not None and _is_main_command(line):
-                    self._slot = None
-                    return line
-                seen = self._slot_version
-                while self._slot_version == seen and not self._done():
-                    self._cond.wait(0.1)
-            return None
-
-    def _done(self):
-        return self._stop.is_set() or self.app_state == "terminated"
-
-    def _main_loop(self):
-        while not self._done():
-            line = self._take_command()
-            if line is None:
-                continue
-            try:
-                self._handle(line)
-            except _CommandError:
-                self._reply("nak")
-            except Exception as e:  # the real main loop's catch-all: nak, and go on
-                self.servo_end_reason = f"main thread error: {e!r}"
-                self._reply("nak")
-
-    def _handle(self, line):
-        if line.startswith("startDirectServoJoints"):
-            self._run_servo()
-        elif line.startswith("doPTPinJS"):
-            self._run_ptp()
-        elif line.startswith("jRelVel"):
-            fields = [t for t in line.split("_") if t]
-            try:
-                value = java_parse_double(fields[1] if len(fields) > 1 else fields[0])
-            except JavaNumberFormatError as e:
-                raise _CommandError(str(e)) from e
-            with self._cond:
-                self._rel_vel = value
-            self._reply("done")
-        elif line.startswith(("Torques_ext_J", "Torques_m_J")):
-            self._reply(self.zeros_reply(N_JOINTS))
-        elif line == "Eef_pos":
-            self._reply(self.eef_reply())
-        elif line in ("Eef_force", "Eef_moment"):
-            self._reply(self.zeros_reply(3))
-
-    def _sleep_until(self, t):
-        while (left := t - time.monotonic()) > 0 and not self._stop.is_set():
-            time.sleep(min(left, 0.01))
-
-    def _run_servo(self):
-        with self._cond:
-            self._mode, self._servo_flag = "servo", True
-        try:
-            self._reply("done")  # before the servo is active, as the real server
-            active_at = time.monotonic() + self.servo_start_delay
-            self._sleep_until(active_at)
-            with self._cond:  # the copy overwrites a target that came before it
-                if self._jpos_time is None or self._jpos_time < active_at:
-                    self._jpos = self._joints.copy()
-                self._servo_active = True
-            self._servo_loop()
-        finally:
-            with self._cond:
-                self._mode, self._servo_active, self._servo_flag = "idle", False, False
-                self._cond.notify_all()
-
-    def _servo_loop(self):
-        """The server's direct-servo loop: the law once per elapsed 1 ms cycle."""
-        max_step = self.model.velocity_limits * SERVO_CYCLE
-        t0, cycles = time.monotonic(), 0
-        while not self._stop.is_set():
-            time.sleep(1.0 / self.rate)
-            total = int((time.monotonic() - t0) / SERVO_CYCLE)
-            due, cycles = min(total - cycles, MAX_CATCH_UP), total
-            with self._cond:
-                if not self._servo_flag:
-                    return
-                q = self._joints
-                for _ in range(due):
-                    q = servo_step(q, self._jpos, max_step)
-                if not self.model.within_limits(q):  # refused destination: the servo ends
-                    self.servo_end_reason = "a servo destination beyond a joint limit"
-                    return
-                self._joints = q
-
-    def _run_ptp(self):
-        self._reply("done")  # accepted
-        with self._cond:
-            target, rel_vel, start = self._jpos.copy(), self._rel_vel, self._joints.copy()
-        if not (0.0 < rel_vel <= 1.0):
-            raise _CommandError(f"setJointVelocityRel({rel_vel}): allowed (0, 1]")
-        if not self.model.within_limits(target):
-            raise _CommandError(f"PTP target {target.tolist()} beyond the joint limits")
-        delta = target - start
-        duration = float(np.max(np.abs(delta) / (rel_vel * self.model.velocity_limits)))
-        with self._cond:
-            self._mode = "ptp"
-        t0 = time.monotonic()
-        while not self._stop.is_set():
-            time.sleep(1.0 / self.rate)
-            s = 1.0 if duration <= 0 else min((time.monotonic() - t0) / duration, 1.0)
-            with self._cond:
-                self._joints = start + delta * s
-            if s >= 1.0:
-                break
-        with self._cond:
-            self._mode, self._slot = "idle", None  # the end of a PTP clears the slot
-            self._cond.notify_all()
-        self._reply("done")
-
-
-def _is_main_command(line):
-    """Lines the server's main thread acts on (all others are the reader's or ignored)."""
-    return line.startswith(
-        ("startDirectServoJoints", "doPTPinJS", "jRelVel", "Torques_ext_J", "Torques_m_J")
-    ) or line in ("Eef_pos", "Eef_force", "Eef_moment")

@@ -163,6 +163,6 @@ def test_a_full_session_of_another_client_has_no_nak(server, wire):
     client.move_ptp(Q0, 1.0)
     np.testing.assert_allclose(client.get_joints(), Q0, atol=1e-4)
     client.close()
-    assert len(client.replies) > 2000
+    assert len(client.replies) > 1010  # 1000 servo setpoints and the rest of the session
     assert not [r for r in client.replies if "nak" in r]
     assert all(r.endswith("\n") and r.count("\n") == 1 for r in client.replies)  # in step

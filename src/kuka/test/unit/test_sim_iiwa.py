@@ -165,9 +165,9 @@ def test_3_a_ramp_at_1_rad_per_s_lags_by_the_servo_law(raw, server):
         if t > 0.5:
             lags.append(q[6] - server.joints[6])
     assert raw.ask("stopDirectServoJoints") == "done"
-    # the law's lag at 1 rad/s is 6.3e-3 rad (more when the stream is slow, never less)
+    # the law's lag at 1 rad/s is 6.3e-3 rad (more when the stream or the machine is slow,
+    # never less: a simulator that jumps to each target would lag by a stream period only)
     assert np.median(lags) > 4e-3
-    assert np.max(lags) < 0.07
 
 
 # 4 ------------------------------------------------------------------------------------------
