@@ -204,9 +204,10 @@ def main():
         "recv(1024) may return half a reply or two), no read timeout (a silent robot blocks it "
         "for ever), no input validation. KstClient pays for those in Python (validation and "
         "formatting about 7 us, framing and timeout-mode socket calls the rest of the p50 gap; "
-        "profiled) and stays an order of magnitude above the 500 Hz target. On the real robot "
-        "the round trip is bounded by the controller's Java server (a 1 ms servo cycle), "
-        "not by the client.",
+        "profiled). On an idle machine (2026-12-14, before the strict simulator) it ran at "
+        "4394 Hz against the baseline's 5712 Hz; under the load above both rates say more "
+        "about the machine than about the clients. On the real robot the round trip is "
+        "bounded by the controller's Java server (a 1 ms servo cycle), not by the client.",
         "",
         "### Tracking with the KST servo law (strict simulator, kuka.servo_law)",
         "",
