@@ -78,9 +78,11 @@ class SimHand:
         msg.pose.orientation.w = 1.0  # a non-zero quaternion: held
         self.hand.publish(msg)
 
-    def start_main_loop(self, haptic, timeout=240.0):
+    def start_main_loop(self, haptic, timeout=240.0, kuka=None):
         """Wait for the robot at home, press button 1 until MAIN_LOOP, release it.
-        haptic: a Latest of /HapticDev/state."""
+        haptic: a Latest of /HapticDev/state; kuka (optional, a Latest of /kuka/state): then
+        also wait until the robot streams (REAL_TIME): the KST servo is active only some
+        0.5 s after it was started, so a motion asked for before may start late."""
         from teleop_msgs.msg import HapticState
 
         wait_for(
@@ -95,6 +97,14 @@ class SimHand:
 
         wait_for(main_loop, 30.0, "MAIN_LOOP after pressing button 1", poll=0.2)
         self.buttons.publish(self._int(0))
+        if kuka is not None:
+            from teleop_msgs.msg import KukaState
+
+            wait_for(
+                lambda: kuka.msg is not None and kuka.msg.mode == KukaState.REAL_TIME,
+                30.0,
+                "the robot in REAL_TIME after MAIN_LOOP",
+            )
 
 
 def tool_tip(kuka):

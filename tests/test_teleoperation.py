@@ -31,7 +31,7 @@ class TeleoperationTest(unittest.TestCase):
         centre = rospy.wait_for_message("/kuka/ws_center", PoseStamped, timeout=120.0)
         config = load_config(rospy.get_param("~kuka_config", str(CONFIG_FILE)))
         cls.mapping = setupROS(config, point(centre.pose.position)).mapping
-        cls.hand.start_main_loop(cls.haptic)
+        cls.hand.start_main_loop(cls.haptic, kuka=cls.kuka)
 
     def tool(self):
         return tool_tip(self.kuka)

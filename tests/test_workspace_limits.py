@@ -35,7 +35,7 @@ class WorkspaceLimitsTest(unittest.TestCase):
         cls.status = Latest("/kuka/workspace_status", WorkspaceStatus, keep=True)
         cls.haptic = Latest("/HapticDev/state", HapticState)
         cls.hand = SimHand()
-        cls.hand.start_main_loop(cls.haptic)
+        cls.hand.start_main_loop(cls.haptic, kuka=cls.kuka)
 
     def tool(self):
         return tool_tip(self.kuka)
