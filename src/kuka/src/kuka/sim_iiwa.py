@@ -144,6 +144,18 @@ class SimIiwaServer(KstMainThread):
     def stopping(self):
         return self._stop.is_set()
 
+    def wait_servo_settled(self, timeout=3.0, atol=5e-5):
+        """Tests: wait until the joints are within atol [rad] of the server's target while the
+        servo runs (the servo law closes the last 1e-4 rad in about 0.4 s), or until no servo
+        runs (a stopped servo stops where it is); True when so within timeout [s]."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and not self._stop.is_set():
+            with self._cond:
+                if self._mode != "servo" or np.max(np.abs(self._joints - self._jpos)) <= atol:
+                    return True
+            time.sleep(0.002)
+        return False
+
     # --- life cycle -------------------------------------------------------------------------
     def start(self):
         """Bind, listen and start the reader and main threads."""

@@ -329,6 +329,15 @@ def test_ptp_sequence_synchronous_joint_motion(raw, server):
     np.testing.assert_allclose(server.joints, np.round(target, 4), atol=1e-12)
 
 
+def test_wait_servo_settled(raw, server):
+    assert server.wait_servo_settled()  # no servo: nothing to wait for
+    start_servo(raw, server)
+    target = Q0 + np.array([0.02, 0, 0, 0, 0, 0, 0])
+    assert raw.ask(jp(target)) == "done"
+    assert server.wait_servo_settled(timeout=10.0, atol=5e-5)
+    assert abs(server.joints[0] - target[0]) <= 5e-5
+
+
 # faults and parameters ---------------------------------------------------------------------
 def test_fault_nak_after(server):
     server.fault = {"nak_after": 3}
