@@ -125,7 +125,8 @@ class SimIiwaServer(KstMainThread):
 
     @property
     def mode(self):
-        """idle | ptp | servo (the main thread's motion; servo also while starting)."""
+        """idle | ptp | servo (the main thread's motion; servo also while starting, idle as
+        soon as the stop is received)."""
         with self._cond:
             return self._mode
 
@@ -285,8 +286,12 @@ class SimIiwaServer(KstMainThread):
             self.on_servo_command(target, wall)
 
     def stop_servo(self):
+        """The servo flag cleared: no servo cycle moves the joints after this (mode idle now;
+        the real loop ends within its 1 ms cycle)."""
         with self._cond:
             self._servo_flag = False
+            if self._mode == "servo":
+                self._mode = "idle"
 
     def values_reply(self, values):
         return "".join(java_double_to_string(v) + "_" for v in values)
