@@ -9,6 +9,7 @@ add_message_files(FILES
   KukaState.msg
   MarkerPose.msg
   MarkerPoseArray.msg
+  SampleDrops.msg
 )
 
 add_service_files(FILES

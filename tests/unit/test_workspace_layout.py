@@ -57,5 +57,6 @@ def test_teleop_msgs_holds_definitions_only():
         "KukaState.msg",
         "MarkerPose.msg",
         "MarkerPoseArray.msg",
+        "SampleDrops.msg",
         "WorkspaceStatus.msg",
     ]

@@ -1,7 +1,7 @@
 <launch>
   <!-- Robot side of the teleoperation (thesis 6.1): kuka_test.py, listener.py, the URDF. -->
   <arg name="sim" default="true" doc="true: simulated iiwa (sim_iiwa.py) on 127.0.0.1; false: the real robot at robot_ip"/>
-  <arg name="robot" default="LBR7R800" doc="LBR7R800 | LBR14R820 (must match robot in the config)"/>
+  <arg name="robot" default="LBR7R800" doc="LBR7R800 | LBR14R820; must be the config's robot (a mismatch stops the launch with both names)"/>
   <arg name="robot_ip" default="" doc="robot controller address; required when sim is false"/>
   <arg name="port" default="30001" doc="KST server port (1..65535); with sim, 0 lets the simulator pick a free port"/>
   <arg name="config" default="$(find kuka)/config/kuka_params_rt.yaml" doc="kuka_params_rt.yaml"/>
@@ -11,8 +11,17 @@
   <arg name="follow_main_loop" default="false" doc="true: listener.py sends targets only while /HapticDev/state is MAIN_LOOP (the robot holds home while the haptic station homes)"/>
   <arg name="publish_commands" default="false" doc="true: kuka_test publishes /kuka/command and sim_iiwa /sim_iiwa/command (latency measurement)"/>
 
-  <!-- A real run must name the robot: fail fast instead of guessing an address. -->
-  <param unless="$(arg sim)" name="kuka_test/robot_ip" value="$(eval arg('robot_ip') or _fail_robot_ip_required_with_sim_false)"/>
+  <arg name="max_sample_age" default="0.005" doc="listener.py drops a /HapticDev/pose sample older or newer than this [s] (kuka_test allows twice as much for /Pose4kuka)"/>
+
+  <!-- Local by default: with neither ROS_IP nor ROS_HOSTNAME set, every node binds and
+       advertises on loopback only (rosgraph binds 127.0.0.1 for ROS_HOSTNAME=localhost);
+       set ROS_IP or ROS_HOSTNAME for the two-machine set-up (README). -->
+  <env if="$(eval optenv('ROS_IP', '') + optenv('ROS_HOSTNAME', '') == '')" name="ROS_HOSTNAME" value="localhost"/>
+
+  <!-- Before any node starts: a real run must name the robot's address, the robot must be
+       the config's, and the config must load; each failure is one line and exit status 1. -->
+  <param name="kuka_launch_check" command="$(find kuka)/nodes/launch_check.py --config $(arg config) --robot $(arg robot) --sim $(arg sim) --robot-ip '$(arg robot_ip)'"/>
+  <param unless="$(arg sim)" name="kuka_test/robot_ip" value="$(arg robot_ip)"/>
 
   <param name="robot_description" command="$(find kuka)/nodes/make_urdf.py --robot $(arg robot) --config $(arg config)"/>
   <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher"/>
@@ -33,6 +42,7 @@
     <param name="ws_center_source" value="$(arg ws_center_source)"/>
     <param name="calibration_position" value="$(arg calibration_position)"/>
     <param name="publish_commands" value="$(arg publish_commands)"/>
+    <param name="max_sample_age" value="$(eval 2.0 * float(arg('max_sample_age')))"/>
   </node>
 
   <arg name="rviz" default="false" doc="true: open rviz/workspace.rviz (needs a display)"/>
@@ -43,5 +53,6 @@
     <param name="ws_center_file" value="$(arg ws_center_file)"/>
     <param name="ws_center_source" value="$(arg ws_center_source)"/>
     <param name="follow_main_loop" value="$(arg follow_main_loop)"/>
+    <param name="max_sample_age" value="$(arg max_sample_age)"/>
   </node>
 </launch>

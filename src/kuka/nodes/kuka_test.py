@@ -41,16 +41,27 @@ from std_srvs.srv import Trigger, TriggerResponse
 from kuka import conversions
 from kuka.calibration_pose import CalibrationError, calibration_joints, parse_calibration_position
 from kuka.config import CONFIG_FILE, ConfigError, load_config
-from kuka.controller import KukaController, Mode
+from kuka.controller import HALTED, KukaController, Mode
+from kuka.guard import GuardError
 from kuka.home import HomeError
 from kuka.kst_client import KstClient, KstError
+from kuka.reset_policy import home_refusal, reset_refusal
+from kuka.sample_filter import SampleFilter, SampleFilterError, check_max_sample_age
 from kuka.setup_ros import SetupError, load_teleop, setupROS
 from kuka.ws_center import WS_CENTER_FILE, WsCenterError
-from teleop_msgs.msg import KukaState
+from teleop_msgs.msg import HapticState, KukaState, SampleDrops, WorkspaceStatus
 from teleop_msgs.srv import Calibrate
 
 BASE = "iiwa_link_0"
 WS_CENTER_SOURCES = ("file", "topic")
+
+
+#: Default ~max_sample_age [s] of a /Pose4kuka stamp (the haptic sample's: two hops old).
+MAX_SAMPLE_AGE = 0.01
+
+
+class MoveInterruptedError(Exception):
+    """A move of a sequence ended without arriving (/kuka/stop, EMERGENCY, a link fault)."""
 
 
 def read_sequence_params():
@@ -103,7 +114,9 @@ def read_params(config):
     servo_rate = rospy.get_param("~servo_rate", 1000.0)
     if not isinstance(servo_rate, int | float) or not 50.0 <= servo_rate <= 5000.0:
         raise ConfigError(f"~servo_rate = {servo_rate!r}: allowed range [50, 5000] Hz")
+    max_sample_age = check_max_sample_age(rospy.get_param("~max_sample_age", MAX_SAMPLE_AGE))
     params = {
+        "max_sample_age": max_sample_age,
         "sim": bool(sim),
         "host": host,
         "port": port,
@@ -126,12 +139,15 @@ class KukaTestNode:
             position_limits=teleop.model.position_limits,
         )
         self.controller = KukaController(client, teleop)
+        self.filter = SampleFilter(params["max_sample_age"], (BASE,))
         self.state_pub = rospy.Publisher("/kuka/state", KukaState, queue_size=1)
         self.joint_pub = rospy.Publisher("/joint_states", JointState, queue_size=1)
         self.at_home_pub = rospy.Publisher("/kuka/at_home", Bool, queue_size=1, latch=True)
         self.home_pose_pub = rospy.Publisher(
             "/kuka/home_pose", PoseStamped, queue_size=1, latch=True
         )
+        self.drops_pub = rospy.Publisher("/kuka/dropped_targets", SampleDrops, queue_size=1)
+        self._drops_published = 0.0
         if params["publish_commands"]:
             self.command_pub = rospy.Publisher("/kuka/command", JointState, queue_size=100)
             self.command_msg = JointState(name=list(teleop.model.joint_names))
@@ -139,17 +155,65 @@ class KukaTestNode:
         self._ws_center = None
         self._at_home = None
         self._running = True
+        self._home_known = params["ws_center_source"] == "file"
+        self._sequence = None  # the thread of a running move sequence (start-up, services)
+        self._haptic = (None, -np.inf)  # (HapticState.state, receive time [s])
+        self._status = (None, -np.inf)  # (WorkspaceStatus.error, receive time [s])
         rospy.Subscriber(  # no Nagle delay on the 1 kHz stream
             "/Pose4kuka", PoseStamped, self.on_target, queue_size=1, tcp_nodelay=True
         )
+        rospy.Subscriber(
+            "/kuka/workspace_status",
+            WorkspaceStatus,
+            self.on_status,
+            queue_size=1,
+            tcp_nodelay=True,
+        )
+        rospy.Subscriber("/HapticDev/state", HapticState, self.on_haptic_state, queue_size=1)
+        if params["ws_center_source"] == "topic":
+            rospy.Subscriber("/kuka/ws_center", PoseStamped, self.on_ws_center, queue_size=1)
         rospy.Service("/kuka/stop", Trigger, self.on_stop)
+        rospy.Service("/kuka/reset", Trigger, self.on_reset)
+        rospy.Service("/kuka/home", Trigger, self.on_home)
+        rospy.Service("/kuka/recalibrate", Trigger, self.on_recalibrate)
         rospy.Timer(rospy.Duration(1.0 / params["publish_rate"]), self.publish)
 
+    # --- inputs --------------------------------------------------------------------------------
     def on_target(self, msg):
-        if msg.header.frame_id != "iiwa_link_0":
-            rospy.logwarn_throttle(5.0, "ignoring /Pose4kuka in frame %r", msg.header.frame_id)
+        """A /Pose4kuka sample: glitches are dropped and counted, a forbidden target is rule 4
+        (the controller's EMERGENCY), anything else is the latest target."""
+        p, o = msg.pose.position, msg.pose.orientation
+        ok = self.filter.accept(
+            msg.header.stamp.to_sec(),
+            rospy.get_time(),
+            msg.header.frame_id,
+            (p.x, p.y, p.z),
+            (o.x, o.y, o.z, o.w),
+        )
+        if not ok:
+            self.report_drop()
             return
         self.controller.set_target(conversions.pose_to_matrix(msg.pose), msg.header.stamp)
+
+    def report_drop(self):
+        f = self.filter
+        rospy.logwarn_throttle(5.0, "%s: dropping /Pose4kuka (%s)", rospy.get_name(), f.last_reason)
+        now = rospy.get_time()
+        if now - self._drops_published >= 0.1:
+            self._drops_published = now
+            self.drops_pub.publish(conversions.sample_drops("/Pose4kuka", f, rospy.Time.now()))
+
+    def on_status(self, msg):
+        """listener.py's workspace status: a forbidden target (rule 4) is an EMERGENCY."""
+        forbidden = msg.error if msg.rules_applied & WorkspaceStatus.RULE_FORBIDDEN else ""
+        if forbidden == "" and msg.rules_applied & WorkspaceStatus.RULE_FORBIDDEN:
+            forbidden = "rule 4"
+        self._status = (forbidden, time.monotonic())
+        if forbidden:
+            self.controller.emergency(f"rule 4 on /kuka/workspace_status: {forbidden}")
+
+    def on_haptic_state(self, msg):
+        self._haptic = (msg.state, time.monotonic())
 
     def on_command(self, q, stamp):
         """Loop thread: one /kuka/command per servo command (serialised in publish())."""
@@ -161,6 +225,7 @@ class KukaTestNode:
     def on_ws_center(self, msg):
         self._ws_center = msg
 
+    # --- the start-up and service sequences ----------------------------------------------------
     def wait_ws_center(self, since):
         """Position (3,) [m] of the first /kuka/ws_center stamped at or after `since` (or any)."""
         timeout = self.params["ws_center_timeout"]
@@ -195,17 +260,24 @@ class KukaTestNode:
             raise CalibrationError(f"{service} failed: {response.message}")
         rospy.loginfo("%s: %s: %s", rospy.get_name(), service, response.message)
 
-    def start_up(self, q_calibration):
-        """The thesis's sequence up to AT_HOME (see the module docstring)."""
+    def move(self, q, reason, arrive, leave_halt=False):
+        """A guarded move run by the loop thread; MoveInterruptedError when it did not arrive."""
+        c = self.controller
+        ticket = c.request_move(q, reason, arrive, leave_halt)
+        while not c.wait_move(ticket, timeout=0.1):
+            if c.move_ended >= ticket:
+                raise MoveInterruptedError(f"{reason}: interrupted ({c.mode.name}: {c.reason})")
+            if rospy.is_shutdown():
+                raise rospy.ROSInterruptException(f"shut down during {reason!r}")
+
+    def calibrate_and_home(self, q_calibration, leave_halt=False):
+        """The thesis's sequence up to AT_HOME (see the module docstring); also the body of
+        /kuka/reset before the first home and of /kuka/recalibrate."""
         p, c = self.params, self.controller
-        if p["ws_center_source"] == "topic":
-            rospy.Subscriber("/kuka/ws_center", PoseStamped, self.on_ws_center, queue_size=1)
         center = None
-        if p["ws_center_source"] == "topic" and q_calibration is None:
-            center = self.wait_ws_center(None)
-        c.connect()
         if q_calibration is not None:
-            c.move_ptp(q_calibration, "calibrating")
+            self.move(q_calibration, "calibrating", Mode.HOMING, leave_halt)
+            leave_halt = False  # the rest of the sequence never leaves a new halt
             since = rospy.Time.now()
             rospy.loginfo(
                 "%s: at the calibration pose %s mm",
@@ -215,6 +287,8 @@ class KukaTestNode:
             if p["calibrate_service"]:
                 self.calibrate(p["calibrate_service"])
             center = self.wait_ws_center(since)
+        elif p["ws_center_source"] == "topic" and not self._home_known:
+            center = self.wait_ws_center(None)
         if center is not None:
             self.teleop = setupROS(self.teleop.config, center)
             c.set_home(self.teleop.home)
@@ -226,12 +300,75 @@ class KukaTestNode:
         home = PoseStamped(pose=conversions.matrix_to_pose(self.teleop.home.tool_pose))
         home.header.stamp, home.header.frame_id = rospy.Time.now(), BASE
         self.home_pose_pub.publish(home)
-        c.go_home("going home")
+        self._home_known = True
+        self.move(self.teleop.home.joints, "going home", Mode.AT_HOME, leave_halt)
 
+    def run_sequence(self, name, body):
+        """Run body() in its own thread (one sequence at a time); errors end in STOPPED."""
+
+        def run():
+            try:
+                body()
+                rospy.loginfo("%s: %s done", rospy.get_name(), name)
+            except MoveInterruptedError as e:
+                rospy.logwarn("%s: %s: %s", rospy.get_name(), name, e)
+            except (CalibrationError, SetupError, HomeError, GuardError) as e:
+                self.controller.stop(f"{name} failed: {e}")
+                rospy.logerr("%s: %s failed: %s", rospy.get_name(), name, e)
+            except rospy.ROSInterruptException:
+                pass
+
+        self._sequence = threading.Thread(target=run, name=name, daemon=True)
+        self._sequence.start()
+
+    def busy(self):
+        return self._sequence is not None and self._sequence.is_alive()
+
+    # --- services --------------------------------------------------------------------------------
     def on_stop(self, _request):
         self.controller.stop("stop requested on /kuka/stop")
-        return TriggerResponse(success=True, message="stopping the servo and holding")
+        return TriggerResponse(success=True, message="stopping every motion and holding")
 
+    def on_reset(self, _request):
+        now = time.monotonic()
+        (haptic, t_haptic), (forbidden, t_status) = self._haptic, self._status
+        c = self.controller
+        refusal = reset_refusal(c.mode, haptic, now - t_haptic, forbidden, now - t_status)
+        if refusal is None and self.busy():
+            refusal = "a move sequence is still running"
+        if refusal is not None:
+            rospy.logwarn("%s: /kuka/reset refused: %s", rospy.get_name(), refusal)
+            return TriggerResponse(success=False, message=refusal)
+        left = f"{c.mode.name} ({c.reason})"
+        if self._home_known:
+            self.run_sequence(
+                "reset",
+                lambda: self.move(self.teleop.home.joints, "reset: going home", Mode.AT_HOME, True),
+            )
+        else:
+            self.run_sequence("reset", lambda: self.calibrate_and_home(self.q_calibration, True))
+        rospy.logwarn("%s: /kuka/reset: leaving %s, homing", rospy.get_name(), left)
+        return TriggerResponse(success=True, message=f"left {left}; homing")
+
+    def on_home(self, _request):
+        refusal = home_refusal(self.controller.mode, self._home_known, self.busy())
+        if refusal is not None:
+            return TriggerResponse(success=False, message=refusal)
+        self.run_sequence(
+            "home", lambda: self.move(self.teleop.home.joints, "going home", Mode.AT_HOME, True)
+        )
+        return TriggerResponse(success=True, message="homing")
+
+    def on_recalibrate(self, _request):
+        refusal = home_refusal(self.controller.mode, True, self.busy())
+        if refusal is None and self.q_calibration is None:
+            refusal = "no ~calibration_position: nothing to recalibrate with"
+        if refusal is not None:
+            return TriggerResponse(success=False, message=refusal)
+        self.run_sequence("recalibrate", lambda: self.calibrate_and_home(self.q_calibration, True))
+        return TriggerResponse(success=True, message="moving to the calibration pose")
+
+    # --- outputs and the loop ------------------------------------------------------------------
     def publish(self, _event=None):
         c = self.controller
         now = rospy.Time.now()
@@ -258,7 +395,7 @@ class KukaTestNode:
             self.at_home_pub.publish(Bool(at_home))
 
     def loop(self):
-        """The real-time loop, paced at ~servo_rate: the KST round trip alone would let it
+        """The control loop, paced at ~servo_rate: the KST round trip alone would let it
         spin as fast as the machine allows and starve the haptic and listener nodes sharing
         it (the real controller's servo cycle is 1 ms anyway)."""
         last = None
@@ -270,20 +407,37 @@ class KukaTestNode:
             pause = deadline - time.perf_counter()
             if pause > 0:
                 time.sleep(pause)
-            if self.controller.mode != last:
-                last = self.controller.mode
-                log = rospy.logerr if last == Mode.STOPPED else rospy.loginfo
-                log("%s: %s %s", rospy.get_name(), last.name, self.controller.reason)
+            if (self.controller.mode, self.controller.reason) != last:
+                last = (self.controller.mode, self.controller.reason)
+                log = rospy.logerr if last[0] in HALTED else rospy.loginfo
+                log("%s: %s %s", rospy.get_name(), last[0].name, last[1])
 
     def run(self, q_calibration=None):
-        self.start_up(q_calibration)
-        rospy.loginfo(
-            "%s: at home %s deg",
-            rospy.get_name(),
-            np.degrees(self.teleop.home.joints).round(2).tolist(),
-        )
+        """Connect, start the loop thread (it alone talks to the robot), run the start-up
+        sequence, then serve until shutdown. A start-up move interrupted by /kuka/stop or an
+        EMERGENCY leaves the node running, halted, for /kuka/reset."""
+        self.q_calibration = q_calibration
+        if self.params["ws_center_source"] == "topic" and q_calibration is None:
+            center = self.wait_ws_center(None)  # before connecting, as the thesis's sequence
+            self.teleop = setupROS(self.teleop.config, center)
+            self.controller.set_home(self.teleop.home)
+            self._home_known = True
+        self.controller.connect()
         thread = threading.Thread(target=self.loop, name="kuka_rt_loop", daemon=True)
         thread.start()
+        try:
+            self.calibrate_and_home(q_calibration)
+            rospy.loginfo(
+                "%s: at home %s deg",
+                rospy.get_name(),
+                np.degrees(self.teleop.home.joints).round(2).tolist(),
+            )
+        except MoveInterruptedError as e:
+            rospy.logwarn("%s: start-up: %s; waiting for /kuka/reset", rospy.get_name(), e)
+        except BaseException:
+            self._running = False  # main() faults the controller: the loop must not step
+            thread.join(timeout=5.0)
+            raise
         rospy.spin()
         self._running = False
         thread.join(timeout=5.0)
@@ -314,7 +468,15 @@ def main():
         if sequence["calibration_position"] is not None:
             q_calibration = calibration_joints(teleop, sequence["calibration_position"])
         node = KukaTestNode(teleop, {**read_params(teleop.config), **sequence})
-    except (ConfigError, WsCenterError, SetupError, HomeError, CalibrationError, ValueError) as e:
+    except (
+        ConfigError,
+        WsCenterError,
+        SetupError,
+        HomeError,
+        CalibrationError,
+        SampleFilterError,
+        ValueError,
+    ) as e:
         rospy.logfatal("%s: %s", rospy.get_name(), e)
         sys.exit(1)
     try:

@@ -5,15 +5,21 @@ Subscribes /HapticDev/pose (PoseStamped, sigma7_base). Publishes on every sample
 (PoseStamped in iiwa_link_0, the sample's stamp, the home tool orientation) and
 /kuka/workspace_status (teleop_msgs/WorkspaceStatus); /kuka/workspace_markers (latched
 MarkerArray: the workspace boundary) and /kuka/target_markers (raw and constrained target).
-A target in a forbidden region (rule 4) is published as an error and shuts the node down
-(exit 1), as the thesis says. Params: ~config (kuka_params_rt.yaml), ~ws_center_file
+A glitch (kuka.sample_filter: non-finite, zero or non-unit quaternion, a frame other than
+sigma7_base, a stamp not after the last accepted one, or more than ~max_sample_age old or in the
+future) is dropped and counted on /kuka/dropped_samples (teleop_msgs/SampleDrops) with one
+throttled warning. A finite target in a forbidden region (rule 4) is published on the status
+(RULE_FORBIDDEN, error) and sends no target; the node stays alive but sends no /Pose4kuka
+until kuka_test, which enters EMERGENCY on that status, has left EMERGENCY (/kuka/reset): the
+thesis shuts the application down instead, which left the robot without a supervisor.
+Params: ~config (kuka_params_rt.yaml), ~ws_center_file
 (KukaTWS.csv; empty: the centre of the configured limits), ~ws_center_source ("file": that
 file at start; "topic": wait for the latched /kuka/ws_center, PoseStamped in iiwa_link_0 [m],
 and redo setupROS on every new one, so that after a camera calibration the mapping's anchor is
 the one kuka_test.py homes to; haptic samples before the first centre are dropped),
 ~follow_main_loop (false; true: send /Pose4kuka only while /HapticDev/state is MAIN_LOOP, so
 the robot holds its home pose while the haptic station is still HOMING, thesis 6.2.3; the
-workspace status is published on every sample either way).
+workspace status is published on every accepted sample either way), ~max_sample_age (0.005 s).
 """
 
 import sys
@@ -28,14 +34,16 @@ from kuka import conversions
 from kuka.config import CONFIG_FILE, ConfigError, load_config
 from kuka.home import HomeError
 from kuka.rotations import Rot2Quaternions
+from kuka.sample_filter import SampleFilter, SampleFilterError, check_max_sample_age
 from kuka.setup_ros import SetupError, load_teleop, setupROS
 from kuka.workspace import WorkspaceError
 from kuka.ws_center import WS_CENTER_FILE, WsCenterError
-from teleop_msgs.msg import HapticState, WorkspaceStatus
+from teleop_msgs.msg import HapticState, KukaState, SampleDrops, WorkspaceStatus
 
 BASE = "iiwa_link_0"
 HAPTIC_FRAME = "sigma7_base"
 WS_CENTER_SOURCES = ("file", "topic")
+MAX_SAMPLE_AGE = 0.005  # default ~max_sample_age [s]
 
 
 def log_teleop(teleop, what):
@@ -58,24 +66,32 @@ def read_params():
     follow_main_loop = rospy.get_param("~follow_main_loop", False)
     if not isinstance(follow_main_loop, bool):
         raise ConfigError(f"~follow_main_loop = {follow_main_loop!r}: allowed true | false")
+    max_sample_age = check_max_sample_age(rospy.get_param("~max_sample_age", MAX_SAMPLE_AGE))
     config = load_config(config_file)
     rospy.loginfo(
-        "%s: config %s (%s), ws_center_source %r, ws_center_file %r, follow_main_loop %s",
+        "%s: config %s (%s), ws_center_source %r, ws_center_file %r, follow_main_loop %s, "
+        "max_sample_age %s s",
         rospy.get_name(),
         config_file,
         config,
         source,
         ws_file,
         follow_main_loop,
+        max_sample_age,
     )
-    return config_file, config, source, ws_file, follow_main_loop
+    return config_file, config, source, ws_file, follow_main_loop, max_sample_age
 
 
 class Listener:
-    def __init__(self, teleop, config=None, follow_main_loop=False):
+    def __init__(self, teleop, config=None, follow_main_loop=False, max_sample_age=MAX_SAMPLE_AGE):
         """teleop: a kuka.setup_ros.Teleop, or None to wait for /kuka/ws_center (then config
-        is the KukaConfig to run setupROS with). follow_main_loop: targets only in MAIN_LOOP."""
+        is the KukaConfig to run setupROS with). follow_main_loop: targets only in MAIN_LOOP.
+        max_sample_age [s]: of the haptic samples' stamps (kuka.sample_filter)."""
         self.teleop = teleop
+        self.filter = SampleFilter(max_sample_age, (HAPTIC_FRAME,))
+        self.halted = None  # the rule-4 reason while no targets may be sent
+        self._robot_emergency = False  # kuka_test was seen in EMERGENCY since the halt
+        self._drops_published = 0.0
         self.sending = not follow_main_loop
         if follow_main_loop:
             rospy.Subscriber("/HapticDev/state", HapticState, self.on_haptic_state, queue_size=1)
@@ -87,6 +103,8 @@ class Listener:
         self.markers_pub = rospy.Publisher(
             "/kuka/workspace_markers", MarkerArray, queue_size=1, latch=True
         )
+        self.drops_pub = rospy.Publisher("/kuka/dropped_samples", SampleDrops, queue_size=1)
+        rospy.Subscriber("/kuka/state", KukaState, self.on_kuka_state, queue_size=1)
         self.static_tf = tf2_ros.StaticTransformBroadcaster()
         if teleop is None:
             rospy.loginfo("%s: waiting for /kuka/ws_center", rospy.get_name())
@@ -146,13 +164,42 @@ class Listener:
             )
         self.sending = sending
 
+    def on_kuka_state(self, msg):
+        """Targets resume only after kuka_test has been in EMERGENCY and left it (reset)."""
+        if self.halted is None:
+            return
+        if msg.mode == KukaState.EMERGENCY:
+            self._robot_emergency = True
+        elif self._robot_emergency:
+            rospy.logwarn(
+                "%s: kuka_test left EMERGENCY (%s): targets on", rospy.get_name(), msg.mode_name
+            )
+            self.halted, self._robot_emergency = None, False
+
+    def drop(self):
+        f = self.filter
+        rospy.logwarn_throttle(
+            5.0, "%s: dropping /HapticDev/pose (%s)", rospy.get_name(), f.last_reason
+        )
+        now = rospy.get_time()
+        if now - self._drops_published >= 0.1:
+            self._drops_published = now
+            self.drops_pub.publish(conversions.sample_drops("/HapticDev/pose", f, rospy.Time.now()))
+
     def on_haptic_pose(self, msg):
         teleop = self.teleop  # one Teleop for the whole sample
         if teleop is None:
             rospy.logwarn_throttle(5.0, "dropping /HapticDev/pose: no /kuka/ws_center yet")
             return
-        if msg.header.frame_id not in (HAPTIC_FRAME, ""):
-            rospy.logwarn_throttle(5.0, "ignoring /HapticDev/pose in frame %r", msg.header.frame_id)
+        p, o = msg.pose.position, msg.pose.orientation
+        if not self.filter.accept(
+            msg.header.stamp.to_sec(),
+            rospy.get_time(),
+            msg.header.frame_id,
+            (p.x, p.y, p.z),
+            (o.x, o.y, o.z, o.w),
+        ):
+            self.drop()
             return
         raw = teleop.mapping.haptic_to_robot(conversions.position(msg.pose.position))
         status = WorkspaceStatus(header=msg.header, raw=conversions.to_point(raw))
@@ -163,9 +210,9 @@ class Listener:
             status.rules_applied = WorkspaceStatus.RULE_FORBIDDEN
             status.error = str(e)
             self.status_pub.publish(status)
-            self.failed = str(e)
-            rospy.logfatal("%s: %s: shutting down (thesis 6.1.4 rule 4)", rospy.get_name(), e)
-            rospy.signal_shutdown(str(e))
+            if self.halted is None:
+                rospy.logerr("%s: %s: no targets until /kuka/reset (rule 4)", rospy.get_name(), e)
+            self.halted, self._robot_emergency = str(e), False
             return
         status.constrained = conversions.to_point(constrained.position)
         status.inside = constrained.inside
@@ -174,7 +221,7 @@ class Listener:
         T[:3, 3] = constrained.position
         out = PoseStamped(pose=conversions.matrix_to_pose(T))
         out.header.stamp, out.header.frame_id = msg.header.stamp, BASE
-        if self.sending:
+        if self.sending and self.halted is None:
             self.pose_pub.publish(out)
         self.status_pub.publish(status)
         if self.target_pub.get_num_connections():
@@ -192,14 +239,14 @@ class Listener:
 def main():
     rospy.init_node("listener")
     try:
-        config_file, config, source, ws_file, follow_main_loop = read_params()
+        config_file, config, source, ws_file, follow_main_loop, max_age = read_params()
         if source == "file":
             teleop = load_teleop(config_file, ws_file)
             log_teleop(teleop, f"ws_center_file {ws_file!r}")
-            listener = Listener(teleop, follow_main_loop=follow_main_loop)
+            listener = Listener(teleop, None, follow_main_loop, max_age)
         else:
-            listener = Listener(None, config, follow_main_loop)
-    except (ConfigError, WsCenterError, SetupError, HomeError) as e:
+            listener = Listener(None, config, follow_main_loop, max_age)
+    except (ConfigError, WsCenterError, SetupError, HomeError, SampleFilterError) as e:
         rospy.logfatal("%s: %s", rospy.get_name(), e)
         sys.exit(1)
     rospy.spin()

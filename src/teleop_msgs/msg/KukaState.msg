@@ -1,11 +1,11 @@
 # State of the robot side (kuka_test.py, thesis 6.1.1 and Appendix C).
 
 uint8 DISCONNECTED=0  # no connection to the robot (or the simulated server)
-uint8 HOMING=1        # PTP motion to the home pose
+uint8 HOMING=1        # guarded joint trajectory to the home (or calibration) pose, or at the calibration pose
 uint8 AT_HOME=2       # home reached, waiting for targets from listener.py
 uint8 REAL_TIME=3     # direct servo: latest target -> IK -> joint command
-uint8 STOPPED=4       # holding after /kuka/stop, a protocol error or a lost connection
-uint8 EMERGENCY=5     # workspace rule 4 or another fault that ends the application
+uint8 STOPPED=4       # holding after /kuka/stop, a protocol error or a lost connection; /kuka/home or /kuka/reset leave it
+uint8 EMERGENCY=5     # rule 4 (forbidden target) or a failed safety check: holding, no motion until /kuka/reset
 
 Header header
 uint8 mode

@@ -177,3 +177,23 @@ def load_config(path=CONFIG_FILE):
         return parse_config(data)
     except (ConfigError, RobotModelError) as e:
         raise ConfigError(f"{path}: {e}") from e
+
+
+def check_launch_args(config_file, robot, sim, robot_ip):
+    """The robot-side launch arguments against the config: the KukaConfig, or ConfigError.
+
+    robot (the launch's `robot`) must be the config's `robot`: one robot for the simulator,
+    the URDF and the IK. With sim false, robot_ip (the KST server's address) is required."""
+    if not sim and not str(robot_ip).strip():
+        raise ConfigError(
+            "robot_ip is required with sim:=false: pass robot_ip:=<the KST server's address, "
+            "as the smartPAD shows it, e.g. 172.31.1.147>"
+        )
+    config = load_config(config_file)
+    if robot != config.robot:
+        raise ConfigError(
+            f"robot:={robot} (launch argument) disagrees with robot: {config.robot} in "
+            f"{config_file}: pass robot:={config.robot} or edit the config (one robot for "
+            "the simulator, the URDF and the IK)"
+        )
+    return config

@@ -9,6 +9,7 @@ from sensor_msgs.msg import JointState
 from visualization_msgs.msg import Marker, MarkerArray
 
 from kuka.rotations import QuaterniontoRotation, Rot2Quaternions
+from teleop_msgs.msg import SampleDrops
 
 
 def pose_to_matrix(pose):
@@ -66,3 +67,13 @@ def sphere_marker(p, frame_id, stamp, ns, color, size=0.01):
     m.scale.x = m.scale.y = m.scale.z = size
     m.color.r, m.color.g, m.color.b, m.color.a = color
     return m
+
+
+def sample_drops(topic, sample_filter, stamp):
+    """teleop_msgs/SampleDrops of a kuka.sample_filter.SampleFilter's counts."""
+    msg = SampleDrops(topic=topic, accepted=sample_filter.accepted)
+    msg.header.stamp = stamp
+    for reason, count in sample_filter.counts.items():
+        setattr(msg, reason, count)
+    msg.dropped, msg.last_reason = sample_filter.dropped, sample_filter.last_reason
+    return msg

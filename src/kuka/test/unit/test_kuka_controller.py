@@ -87,18 +87,18 @@ def test_unsafe_command_is_not_sent(rig):
     T[:3, 3] = [3.0, 0.0, 0.1]  # unreachable: the IK cannot converge
     controller.set_target(T)
     controller.step()
-    assert controller.mode == Mode.STOPPED
+    assert controller.mode == Mode.EMERGENCY  # a failed safety check
     assert "IK did not converge" in controller.reason
     np.testing.assert_array_equal(server.servo_target, sent)
 
 
-@pytest.mark.parametrize("rig", [{"nak_after": 8}, {"drop_after": 8}], indirect=True)
+@pytest.mark.parametrize("rig", [{"nak_after": 40}, {"drop_after": 40}], indirect=True)
 def test_nak_or_dropped_connection_ends_in_stopped_with_the_reason(rig):
     server, controller = rig
-    controller.connect_and_home()  # 6 commands
-    controller.set_target(TELEOP.home.tool_pose)
-    assert run(controller, lambda: controller.mode == Mode.STOPPED, timeout=10.0)
-    assert controller.reason
+    assert not controller.connect_and_home()  # the fault hits during the move home
+    assert controller.mode == Mode.STOPPED
+    assert "jp_" in controller.reason or "getJointsPositions" in controller.reason
+    assert controller.move_ended == 1 and controller.move_arrived == 0
 
 
 def test_guard_checks_are_wired_in(rig):
@@ -126,9 +126,9 @@ def test_shutdown_goes_home_and_closes(rig):
 def test_each_command_carries_its_target_stamp_to_the_server(rig):
     server, controller = rig
     sent, arrived = [], []
+    controller.connect_and_home()  # its setpoints are no teleoperation commands
     controller.on_command = lambda q, stamp: sent.append((np.round(q, 4), stamp))
     server.on_servo_command = lambda q, wall: arrived.append(q)
-    controller.connect_and_home()
     T = TELEOP.home.tool_pose.copy()
     for i in range(5):
         T[0, 3] += 0.001
@@ -143,16 +143,21 @@ def test_each_command_carries_its_target_stamp_to_the_server(rig):
 def test_calibration_move_then_a_new_home(rig):
     server, controller = rig
     controller.connect()
-    assert controller.mode == Mode.DISCONNECTED
+    assert controller.mode == Mode.HOMING
     q = TELEOP.home.joints.copy()
     q[0] += 0.2
-    controller.move_ptp(q, "calibrating")
+    assert controller.run_move(controller.request_move(q, "calibrating", Mode.HOMING))
     assert (controller.mode, controller.reason) == (Mode.HOMING, "calibrating")
+    controller.set_target(TELEOP.home.tool_pose)  # no teleoperation from the calibration pose
+    run(controller, lambda: False, timeout=0.2)
+    assert controller.mode == Mode.HOMING
+    server.wait_servo_settled()
     np.testing.assert_allclose(server.joints, q, atol=1e-4)
     moved = setupROS(CONFIG, TELEOP.ws_center + [0.01, 0.0, 0.0])
     controller.set_home(moved.home)
-    controller.go_home("going home")
+    assert controller.run_move(controller.request_home("going home"))
     assert (controller.mode, controller.reason) == (Mode.AT_HOME, "going home")
+    server.wait_servo_settled()
     assert tool_error(server, moved.home.tool_pose) < 1e-3
 
 

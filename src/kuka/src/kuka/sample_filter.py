@@ -1,0 +1,79 @@
+"""Glitch filter of the pose streams (listener.py: /HapticDev/pose; kuka_test.py: /Pose4kuka).
+
+A glitch is dropped and counted, never fatal: a non-finite position or orientation, an
+orientation quaternion that is zero or not of unit norm, a frame other than the expected
+one, a stamp older than the last accepted one (out of order, or a repeat), or a stamp more
+than max_sample_age older or newer than the receiver's clock (stale, or from the future).
+Only a finite target in a forbidden region is an emergency (rule 4), and that is decided
+after this filter. Times in s, positions (3,) [m], quaternions (x, y, z, w).
+"""
+
+import math
+
+import numpy as np
+
+REASONS = ("non_finite", "bad_quaternion", "wrong_frame", "out_of_order", "too_old", "too_new")
+QUATERNION_TOLERANCE = 1e-2  # allowed | |q| - 1 |
+MAX_SAMPLE_AGE_RANGE = (1e-4, 10.0)  # allowed max_sample_age [s]
+
+
+class SampleFilterError(ValueError):
+    """A bad filter parameter (max_sample_age, frames)."""
+
+
+def check_max_sample_age(value, name="~max_sample_age"):
+    """value as a float [s] within MAX_SAMPLE_AGE_RANGE, or SampleFilterError naming it."""
+    low, high = MAX_SAMPLE_AGE_RANGE
+    if isinstance(value, bool) or not isinstance(value, int | float) or not low <= value <= high:
+        raise SampleFilterError(f"{name} = {value!r}: allowed range [{low}, {high}] s")
+    return float(value)
+
+
+class SampleFilter:
+    """Accepts or drops samples; counts the drops per reason (REASONS)."""
+
+    def __init__(self, max_sample_age, frames):
+        """max_sample_age [s]; frames: the accepted header.frame_id values."""
+        self.max_sample_age = check_max_sample_age(max_sample_age)
+        self.frames = tuple(frames)
+        if not self.frames:
+            raise SampleFilterError("frames: at least one accepted frame_id")
+        self.counts = dict.fromkeys(REASONS, 0)
+        self.accepted = 0
+        self.last_reason = ""
+        self._last_stamp = -math.inf
+
+    @property
+    def dropped(self):
+        return sum(self.counts.values())
+
+    def reason(self, stamp, now, frame_id, position, quaternion):
+        """Why the sample would be dropped (a REASONS value, with details), or None."""
+        p = np.asarray(position, dtype=float)
+        q = np.asarray(quaternion, dtype=float)
+        if not (np.all(np.isfinite(p)) and np.all(np.isfinite(q)) and math.isfinite(stamp)):
+            return "non_finite", f"position {p.tolist()}, quaternion {q.tolist()}"
+        norm = float(np.linalg.norm(q))
+        if abs(norm - 1.0) > QUATERNION_TOLERANCE:
+            return "bad_quaternion", f"quaternion {q.tolist()} has norm {norm:.4g}"
+        if frame_id not in self.frames:
+            return "wrong_frame", f"frame {frame_id!r}, expected one of {list(self.frames)}"
+        if stamp <= self._last_stamp:
+            return "out_of_order", f"stamp {stamp:.6f} s not after {self._last_stamp:.6f} s"
+        age = now - stamp
+        if age > self.max_sample_age:
+            return "too_old", f"{age * 1e3:.1f} ms old (max_sample_age {self.max_sample_age} s)"
+        if age < -self.max_sample_age:
+            return "too_new", f"{-age * 1e3:.1f} ms in the future (max {self.max_sample_age} s)"
+        return None
+
+    def accept(self, stamp, now, frame_id, position, quaternion):
+        """True when the sample passes (then its stamp is the newest); else count the drop."""
+        why = self.reason(stamp, now, frame_id, position, quaternion)
+        if why is None:
+            self._last_stamp = stamp
+            self.accepted += 1
+            return True
+        self.counts[why[0]] += 1
+        self.last_reason = f"{why[0]}: {why[1]}"
+        return False
