@@ -3,8 +3,9 @@
 
 ~scenario "teleop": home within 1 mm; a haptic stream moves the tool tip to the mapped,
 scaled, constrained target within 1 mm; a target far outside keeps the tool inside; silence
-brings the robot home after time_out. ~scenario "fault": the server answers nak / drops, the
-node reports STOPPED with the reason.
+brings the robot home after time_out. ~scenario "fault": the server answers nak from a
+command of the home move on (it runs through the servo), the node reports STOPPED with the
+reason and stays alive.
 """
 
 import time
@@ -71,16 +72,18 @@ class KukaSimTeleop(unittest.TestCase):
 
     def test_scenario(self):
         scenario = rospy.get_param("~scenario")
-        self.wait(lambda: self.at_home is True, "AT_HOME")
-        self.wait(lambda: self.near(self.teleop.home.tool_position), "home within 1 mm")
         if scenario == "fault":
             self.wait(
-                lambda: self.state.mode == KukaState.STOPPED and self.state.reason,
+                lambda: self.state is not None
+                and self.state.mode == KukaState.STOPPED
+                and self.state.reason,
                 "STOPPED with a reason",
                 stream=(0.0, 0.0, 0.0),
             )
             self.assertIn("nak", self.state.reason)  # the server's reply, published
             return
+        self.wait(lambda: self.at_home is True, "AT_HOME")
+        self.wait(lambda: self.near(self.teleop.home.tool_position), "home within 1 mm")
         handle = np.array([0.01, 0.02, -0.015])  # sigma7_base [m]
         expected = self.teleop.workspace.getConstrainedPosition(
             self.teleop.mapping.haptic_to_robot(handle)

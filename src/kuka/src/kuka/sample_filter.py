@@ -58,13 +58,13 @@ class SampleFilter:
             return "bad_quaternion", f"quaternion {q.tolist()} has norm {norm:.4g}"
         if frame_id not in self.frames:
             return "wrong_frame", f"frame {frame_id!r}, expected one of {list(self.frames)}"
-        if stamp <= self._last_stamp:
-            return "out_of_order", f"stamp {stamp:.6f} s not after {self._last_stamp:.6f} s"
         age = now - stamp
         if age > self.max_sample_age:
             return "too_old", f"{age * 1e3:.1f} ms old (max_sample_age {self.max_sample_age} s)"
         if age < -self.max_sample_age:
             return "too_new", f"{-age * 1e3:.1f} ms in the future (max {self.max_sample_age} s)"
+        if stamp <= self._last_stamp:
+            return "out_of_order", f"stamp {stamp:.6f} s not after {self._last_stamp:.6f} s"
         return None
 
     def accept(self, stamp, now, frame_id, position, quaternion):

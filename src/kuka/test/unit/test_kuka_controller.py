@@ -186,3 +186,93 @@ def test_far_jump_between_inside_targets_keeps_the_tool_inside_on_the_way(rig):
         assert tool_error(server, T) < 1e-3
     assert worst < 0.5e-3, f"a measured tool tip was {worst * 1e3:.2f} mm outside"
     assert np.median(speeds) <= CONFIG.max_tool_speed * 1.5
+
+
+def far_from_home():
+    q = TELEOP.home.joints.copy()
+    q[0] += 0.6
+    q[3] += 0.3
+    return q
+
+
+def test_stop_during_the_home_move_stops_it_and_nothing_moves_afterwards(rig):
+    server, controller = rig
+    controller.connect()
+    assert controller.run_move(controller.request_move(far_from_home(), "away", Mode.HOMING))
+    ticket = controller.request_home("going home")
+    started = time.monotonic()
+    assert run(controller, lambda: time.monotonic() - started > 0.4)
+    assert controller.mode == Mode.HOMING
+    sent = server.commands_received
+    controller.stop("stop requested on /kuka/stop")
+    controller.step()
+    assert controller.mode == Mode.STOPPED
+    assert controller.move_ended == ticket and controller.move_arrived < ticket
+    assert server.mode == "idle"  # the servo was stopped: nothing more is streamed
+    assert server.commands_received == sent + 1  # stopDirectServoJoints only
+    q_stop = server.joints
+    run(controller, lambda: False, timeout=0.5)  # the loop goes on, STOPPED: no motion
+    np.testing.assert_allclose(server.joints, q_stop, atol=1e-9)
+    assert controller.mode == Mode.STOPPED
+    assert np.max(np.abs(server.joints - TELEOP.home.joints)) > 0.05  # not at home
+    # a new move is dropped in STOPPED unless a service allows it
+    assert not controller.run_move(controller.request_home("home"), timeout=1.0)
+    assert controller.run_move(controller.request_home("home", leave_halt=True))
+    assert controller.mode == Mode.AT_HOME
+
+
+def test_a_forbidden_target_holds_in_emergency_without_any_motion(rig):
+    server, controller = rig
+    controller.connect_and_home()
+    T = TELEOP.home.tool_pose.copy()
+    controller.set_target(T)
+    controller.step()
+    assert controller.mode == Mode.REAL_TIME
+    behind = T.copy()
+    behind[:2, 3] = -TELEOP.home.tool_position[:2]  # behind the base: rule 4
+    controller.set_target(behind)
+    controller.step()
+    assert controller.mode == Mode.EMERGENCY
+    assert "behind the base" in controller.reason
+    assert server.mode == "idle"
+    q = server.joints
+    for _ in range(3):  # targets, time-outs and stop requests: still no motion
+        controller.set_target(T)
+        controller.stop("stop")
+        run(controller, lambda: False, timeout=0.3)
+    assert controller.mode == Mode.EMERGENCY
+    np.testing.assert_allclose(server.joints, q, atol=1e-9)
+    assert not controller.run_move(controller.request_home("time-out home"), timeout=1.0)
+    assert controller.run_move(controller.request_home("reset", leave_halt=True))
+    assert controller.mode == Mode.AT_HOME
+
+
+def test_an_emergency_during_a_move_stops_it(rig):
+    server, controller = rig
+    controller.connect()
+    ticket = controller.request_move(far_from_home(), "calibrating", Mode.HOMING)
+    assert run(
+        controller, lambda: controller.mode == Mode.HOMING and controller.commanded is not None
+    )
+    run(controller, lambda: False, timeout=0.3)
+    controller.emergency("rule 4 on /kuka/workspace_status: behind the base")
+    controller.step()
+    assert (controller.mode, controller.move_arrived < ticket) == (Mode.EMERGENCY, True)
+    assert "rule 4" in controller.reason
+    assert server.mode == "idle"
+
+
+def test_joints_are_read_during_every_move(rig):
+    """/joint_states comes from controller.measured: it follows the robot during a move."""
+    server, controller = rig
+    controller.connect()
+    ticket = controller.request_move(far_from_home(), "calibrating", Mode.HOMING)
+    readings = []
+
+    def record():
+        readings.append(controller.measured.copy())
+        return controller.move_ended >= ticket
+
+    assert run(controller, record)
+    distinct = {tuple(np.round(r, 4)) for r in readings}
+    assert len(distinct) > 10

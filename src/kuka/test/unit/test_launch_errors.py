@@ -1,0 +1,64 @@
+"""kuka.launch refuses bad arguments before any node starts: one line naming it, exit 1."""
+
+import os
+import socket
+import subprocess
+
+import pytest
+
+from kuka.config import CONFIG_FILE, ConfigError, check_launch_args
+
+
+def roslaunch(tmp_path, *args):
+    with socket.socket() as s:  # a master URI nobody uses: the launch must stop before it
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_HOME=str(tmp_path))
+    return subprocess.run(
+        ["roslaunch", "-p", str(port), "kuka", "kuka.launch", *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=env,
+    )
+
+
+def first_error_line(result):
+    lines = [ln for ln in (result.stdout + result.stderr).splitlines() if "kuka.launch:" in ln]
+    assert lines, result.stdout + result.stderr
+    return lines[0]
+
+
+def test_robot_argument_that_disagrees_with_the_config_is_rejected(tmp_path):
+    result = roslaunch(tmp_path, "robot:=LBR14R820")
+    assert result.returncode != 0
+    line = first_error_line(result)
+    assert "robot:=LBR14R820" in line and "LBR7R800" in line
+
+
+def test_missing_robot_ip_with_sim_false_is_one_line_naming_it(tmp_path):
+    result = roslaunch(tmp_path, "sim:=false")
+    assert result.returncode != 0
+    assert "robot_ip is required with sim:=false" in first_error_line(result)
+    assert "NameError" not in result.stdout + result.stderr
+    assert "Traceback" not in result.stdout + result.stderr
+
+
+@pytest.mark.parametrize(
+    "key, value", [("time_out", "'two'"), ("port", "30001.5"), ("z_limits", "[0.1]")]
+)
+def test_a_bad_config_value_stops_the_launch_with_its_key(tmp_path, key, value):
+    text = CONFIG_FILE.read_text(encoding="utf-8")
+    lines = [f"{key}: {value}" if ln.startswith(f"{key}:") else ln for ln in text.splitlines()]
+    config = tmp_path / "bad.yaml"
+    config.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    result = roslaunch(tmp_path, f"config:={config}")
+    assert result.returncode != 0
+    assert key in first_error_line(result)
+
+
+def test_check_launch_args_accepts_the_matching_robot():
+    assert check_launch_args(CONFIG_FILE, "LBR7R800", True, "").robot == "LBR7R800"
+    assert check_launch_args(CONFIG_FILE, "LBR7R800", False, "172.31.1.147").robot == "LBR7R800"
+    with pytest.raises(ConfigError, match="robot_ip"):
+        check_launch_args(CONFIG_FILE, "LBR7R800", False, " ")
