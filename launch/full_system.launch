@@ -6,7 +6,7 @@
        presses button 1. Everything is simulated by default; real hardware is chosen here. -->
   <arg name="sim" default="true"
        doc="true: simulated iiwa (KST protocol on 127.0.0.1) and, with device:=sim and camera_driver:=sim, no hardware at all; false: the real robot at robot_ip"/>
-  <arg name="robot" default="LBR7R800" doc="LBR7R800 | LBR14R820; must match `robot` in kuka_config"/>
+  <arg name="robot" default="LBR7R800" doc="LBR7R800 | LBR14R820; must be `robot` in kuka_config (a mismatch stops the launch, naming both)"/>
   <arg name="robot_ip" default="" doc="robot controller address (the KST server); required when sim is false"/>
   <arg name="port" default="$(eval 0 if arg('sim') else 30001)"
        doc="KST server TCP port, 1..65535 (the real server's is 30001); with sim the default 0 lets the simulator pick a free port"/>
@@ -25,6 +25,10 @@
   <arg name="camera_depth_rate" default="10.0" doc="simulated depth and point-cloud rate [Hz] (Acusense 10)"/>
   <arg name="omni_required" default="true" doc="false: the system keeps running when omni_node ends (the robot's watchdog takes it home)"/>
   <arg name="publish_commands" default="false" doc="true: publish /kuka/command and /sim_iiwa/command for the latency report"/>
+
+  <!-- Local by default: without ROS_IP / ROS_HOSTNAME every node binds to loopback only
+       (README, two machines). -->
+  <env if="$(eval optenv('ROS_IP', '') + optenv('ROS_HOSTNAME', '') == '')" name="ROS_HOSTNAME" value="localhost"/>
 
   <include file="$(find kuka)/launch/kuka.launch">
     <arg name="sim" value="$(arg sim)"/>

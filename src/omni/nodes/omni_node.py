@@ -8,7 +8,8 @@ Publishes /HapticDev/pose (PoseStamped, sigma7_base), /HapticDev/force (WrenchSt
 static prism/guide/sphere on latched /omni/scene_markers, real geometry), tf sigma7_base ->
 chai3d_world (static; the robot side publishes iiwa_link_0 -> sigma7_base) and sigma7_base ->
 sigma7_handle. With ~registration topic it first waits for the latched /kuka/ws_center and
-/kuka/home_pose (PoseStamped, iiwa_link_0). Subscribes /kuka/at_home (std_msgs/Bool), and with
+/kuka/home_pose (PoseStamped, iiwa_link_0). Subscribes /kuka/at_home (std_msgs/Bool), /kuka/state
+(KukaState: STOPPED or EMERGENCY takes MAIN_LOOP back to HOMING), and with
 the simulated device /HapticDev/sim_hand (PoseStamped: hand position held through the hand
 impedance; all-zero quaternion releases) and /HapticDev/sim_buttons (std_msgs/Int32 bitmask,
 bit 0 = button 1). Service /omni/set_feedback (std_srvs/SetBool).
@@ -42,7 +43,7 @@ from omni.registration import RegistrationError, resolve_registration
 from omni.scene import build_scene, work_area_to_haptic
 from omni.sim_device import SimulatedSigma7
 from omni.state_machine import STATE_NAMES
-from teleop_msgs.msg import HapticState
+from teleop_msgs.msg import HapticState, KukaState
 
 BASE, HANDLE, WORLD, ROBOT = "sigma7_base", "sigma7_handle", "chai3d_world", "iiwa_link_0"
 
@@ -178,6 +179,7 @@ class OmniNode:
 
     def _wire(self):
         rospy.Subscriber("/kuka/at_home", Bool, self._on_at_home, queue_size=1)
+        rospy.Subscriber("/kuka/state", KukaState, self._on_kuka_state, queue_size=1)
         if isinstance(self.device, SimulatedSigma7):
             rospy.Subscriber("/HapticDev/sim_hand", PoseStamped, self._on_sim_hand, queue_size=1)
             rospy.Subscriber("/HapticDev/sim_buttons", Int32, self._on_sim_buttons, queue_size=1)
@@ -203,6 +205,9 @@ class OmniNode:
     # --- ROS callbacks: they only hand values to the haptic thread ---
     def _on_at_home(self, msg):
         self.controller.robot_home = bool(msg.data)
+
+    def _on_kuka_state(self, msg):
+        self.controller.robot_halted = msg.mode in (KukaState.STOPPED, KukaState.EMERGENCY)
 
     def _on_sim_hand(self, msg):
         position, rotation = cv.hand_from_pose(msg)

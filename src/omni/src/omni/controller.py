@@ -37,6 +37,7 @@ class HapticController:
         self.home_target = np.asarray(homing_target, dtype=float).reshape(3)
         self.machine = HapticStateMachine()
         self.robot_home = False
+        self.robot_halted = False  # the robot side is STOPPED or in EMERGENCY
         self.feedback = bool(feedback)
         self._pending_feedback = None
         scene.feedback_enabled = self.feedback
@@ -54,7 +55,7 @@ class HapticController:
             self._pending_feedback = None
             self.scene.set_feedback(self.feedback, position)
         machine = self.machine
-        if machine.update(self.robot_home, bool(buttons) and buttons[0]):
+        if machine.update(self.robot_home, bool(buttons) and buttons[0], self.robot_halted):
             self.scene.reset(position)
         if machine.state == MAIN_LOOP:
             force = self.scene.force(position, velocity)

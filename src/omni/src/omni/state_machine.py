@@ -5,7 +5,9 @@ MAIN_LOOP: entered when the robot has reported home and the user then presses bu
 press, i.e. a released -> pressed edge, so a button held since before the robot arrived does
 not start teleoperation by itself); scene forces are rendered only here.
 STOPPED: the loop ended or the device failed; no force is rendered. Values match
-teleop_msgs/HapticState.
+teleop_msgs/HapticState. MAIN_LOOP returns to HOMING when the robot side halts (STOPPED or
+EMERGENCY on /kuka/state): the handle is held at the origin again, a valid target, which is
+what kuka_test's /kuka/reset waits for.
 """
 
 HOMING, MAIN_LOOP, STOPPED = 0, 1, 2
@@ -24,11 +26,15 @@ class HapticStateMachine:
     def name(self):
         return STATE_NAMES[self.state]
 
-    def update(self, robot_home, button_1):
-        """Advance with the robot-home flag and button 1; return True on entering MAIN_LOOP."""
+    def update(self, robot_home, button_1, robot_halted=False):
+        """Advance with the robot-home flag and button 1; return True on entering MAIN_LOOP.
+        robot_halted (the robot side STOPPED or in EMERGENCY) takes MAIN_LOOP back to HOMING."""
         self.robot_home = bool(robot_home)
         pressed = bool(button_1) and not self._button_was_pressed
         self._button_was_pressed = bool(button_1)
+        if robot_halted and self.state == MAIN_LOOP:
+            self.state = HOMING
+            return False
         if self.state == HOMING and self.robot_home and pressed:
             self.state = MAIN_LOOP
             return True

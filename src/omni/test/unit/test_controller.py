@@ -80,6 +80,19 @@ def test_main_loop_needs_the_robot_home_and_then_a_press_of_button_1():
     assert m.state == MAIN_LOOP  # the robot leaving home is teleoperation, not a fault
 
 
+def test_a_halted_robot_takes_main_loop_back_to_homing():
+    m = HapticStateMachine()
+    m.update(True, False)
+    m.update(True, True)
+    assert m.state == MAIN_LOOP
+    m.update(False, False, robot_halted=True)  # /kuka/state STOPPED or EMERGENCY
+    assert m.state == HOMING
+    m.update(True, False)
+    assert m.state == HOMING  # back to MAIN_LOOP only by a new press of button 1
+    assert m.update(True, True)
+    assert m.state == MAIN_LOOP
+
+
 def test_scene_forces_only_in_main_loop():
     world = Scene()
     device = SimulatedSigma7(dt=0.001)
