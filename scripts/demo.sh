@@ -16,14 +16,29 @@ export ROS_MASTER_URI="http://127.0.0.1:$port"
 echo "demo: full_system.launch in simulation (master $ROS_MASTER_URI, logs in build/demo)"
 # The simulated camera renders each moving 1600x1200 frame in Python (~0.3 s of CPU): at 3 Hz
 # RGB / 1 Hz depth it leaves the two cores to the 1 kHz haptic loop and the robot.
-roslaunch -p "$port" launch/full_system.launch operator:=true publish_commands:=true \
-  camera_rgb_rate:=3 camera_depth_rate:=1 output_dir:="$RUN" "$@" >"$RUN/roslaunch.log" 2>&1 &
+# roslaunch exits 0 even when a required node died: launch_watch.py judges its output.
+scripts/launch_watch.py --log "$RUN/roslaunch.log" -- roslaunch -p "$port" \
+  launch/full_system.launch operator:=true publish_commands:=true \
+  camera_rgb_rate:=3 camera_depth_rate:=1 output_dir:="$RUN" "$@" &
 launch=$!
-trap 'kill -INT $launch 2>/dev/null; wait $launch 2>/dev/null' EXIT
+report=
+trap 'kill $report 2>/dev/null; kill -INT $launch 2>/dev/null; wait $launch 2>/dev/null' EXIT
 sleep 3
 echo "demo: calibrating, homing, then the simulated operator drills (a few minutes)"
-rosrun experiments task_report.py _timeout:=900 _report_file:="$RUN/report.txt"
-status=$?
+rosrun experiments task_report.py _timeout:=900 _report_file:="$RUN/report.txt" &
+report=$!
+# Whichever ends first: the report (the demo's result) or the launch (a node died).
+while kill -0 "$report" 2>/dev/null && kill -0 "$launch" 2>/dev/null; do sleep 1; done
+if ! kill -0 "$launch" 2>/dev/null && kill -0 "$report" 2>/dev/null; then
+  wait "$launch"
+  status=$?
+  ((status == 0)) && status=1  # the system ended before the report: a failure either way
+  echo "demo: FAILED: the launch ended before the report (exit $status)"
+  kill "$report" 2>/dev/null
+else
+  wait "$report"
+  status=$?
+fi
 if ((status != 0)); then
   echo "demo: FAILED (exit $status); the last lines of build/demo/roslaunch.log:"
   tail -n 30 "$RUN/roslaunch.log"

@@ -3,6 +3,8 @@
 import os
 import socket
 import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
@@ -62,3 +64,27 @@ def test_check_launch_args_accepts_the_matching_robot():
     assert check_launch_args(CONFIG_FILE, "LBR7R800", False, "172.31.1.147").robot == "LBR7R800"
     with pytest.raises(ConfigError, match="robot_ip"):
         check_launch_args(CONFIG_FILE, "LBR7R800", False, " ")
+
+
+def test_a_required_node_dying_of_a_bad_parameter_fails_the_watched_launch(tmp_path):
+    """roslaunch exits 0 when a required node died; scripts/launch_watch.py (used by
+    scripts/demo.sh) turns that into exit 1 and one line naming the node and the parameter."""
+    watch = Path(__file__).resolve().parents[4] / "scripts" / "launch_watch.py"
+    log = tmp_path / "roslaunch.log"
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_HOME=str(tmp_path))
+    command = ["roslaunch", "-p", str(port), "kuka", "kuka.launch", "max_sample_age:=-1", "port:=0"]
+    result = subprocess.run(
+        [sys.executable, str(watch), "--log", str(log), "--", *command],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env=env,
+    )
+    assert "has died" in log.read_text()  # roslaunch itself went on to exit 0
+    assert result.returncode == 1
+    verdict = [ln for ln in result.stderr.splitlines() if ln.startswith("launch_watch:")]
+    assert len(verdict) == 1, result.stderr
+    assert "required node" in verdict[0] and "max_sample_age = -" in verdict[0]
