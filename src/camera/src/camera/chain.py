@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from camera.transforms import make_transform, rot_z
-from camera.yaml_files import read_yaml
+from camera.yaml_files import parse_guarded
 
 
 class ChainError(ValueError):
@@ -58,7 +58,7 @@ class CadConfig:
 
     @classmethod
     def load(cls, path):
-        return cls.from_dict(read_yaml(path, ChainError), source=str(path))
+        return parse_guarded(path, ChainError, cls.from_dict)
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@ import cv2
 import numpy as np
 import yaml
 
-from camera.yaml_files import read_yaml
+from camera.yaml_files import integer, number, parse_guarded
 
 
 class MarkerConfigError(ValueError):
@@ -71,7 +71,9 @@ class MarkerConfig:
             entry = markers[role]
             if not isinstance(entry, dict) or sorted(entry) != ["id", "side_mm"]:
                 raise MarkerConfigError(f"{source}: markers.{role} needs exactly id and side_mm")
-            marker_id, side = int(entry["id"]), float(entry["side_mm"])
+            where = f"{source}: markers.{role}"
+            marker_id = integer(entry["id"], f"{where}.id", MarkerConfigError)
+            side = number(entry["side_mm"], f"{where}.side_mm", MarkerConfigError)
             if not 0 <= marker_id < size:
                 raise MarkerConfigError(
                     f"{source}: markers.{role}.id = {marker_id}: {name} has ids 0..{size - 1}"
@@ -90,7 +92,7 @@ class MarkerConfig:
 
     @classmethod
     def load(cls, path):
-        return cls.from_dict(read_yaml(path, MarkerConfigError), source=str(path))
+        return parse_guarded(path, MarkerConfigError, cls.from_dict)
 
     def to_dict(self):
         return {

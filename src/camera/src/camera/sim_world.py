@@ -14,7 +14,7 @@ from camera.chain import mm_to_m
 from camera.markers import marker_bits, marker_texture
 from camera.sim_render import Scene, TexturedPlane
 from camera.transforms import make_transform, rot_z
-from camera.yaml_files import read_yaml
+from camera.yaml_files import parse_guarded
 
 
 class SimWorldError(ValueError):
@@ -119,4 +119,4 @@ class SimWorld:
 
     @classmethod
     def load(cls, path, markers):
-        return cls.from_dict(read_yaml(path, SimWorldError), markers, source=str(path))
+        return parse_guarded(path, SimWorldError, cls.from_dict, markers)
