@@ -9,8 +9,9 @@ only post requests (set_target, stop, emergency, request_move) that step() takes
 - AT_HOME: home reached, servo on; a fresh target -> REAL_TIME;
 - REAL_TIME: latest target -> rate-limited setpoint -> IK -> guard -> sendJointsPositions;
   no target for time_out -> a move home (HOMING) -> AT_HOME;
-- STOPPED: /kuka/stop or a link fault (KstError): the setpoints stop at once, the servo is
-  stopped (the robot halts at its last setpoint) and holds; no motion until request_move;
+- STOPPED: /kuka/stop or a link fault (KstError): the setpoints stop at once, the last one is
+  the measured joints (the robot halts where it is, not at the setpoint its servo lags
+  behind), the servo is stopped and the robot holds; no motion until request_move;
 - EMERGENCY: rule 4 (a forbidden target) or a failed safety check (GuardError): as STOPPED,
   and only an explicit reset (kuka_test's /kuka/reset) may request a move again.
 Targets are tool-tip poses (4, 4) in iiwa_link_0 [m]; joints (7,) [rad]. Each target may carry
@@ -299,7 +300,11 @@ class KukaController:
         """No further setpoint; stop the servo (the robot halts at the last setpoint) when the
         link still works; hold in `mode` (STOPPED or EMERGENCY) with the reason."""
         if self.servo_on and self.client.connected:
-            try:
+            try:  # hold where it is (not at the setpoint it lags behind), then leave the servo
+                self.measured = np.asarray(self.client.getJointsPositions())
+                if self.model.within_limits(self.measured):
+                    self.client.sendJointsPositions(self.measured)
+                    self.commanded = self.measured.copy()
                 self.client.realTime_stopDirectServoJoints()
             except KstError as e:
                 reason += f" (and stopping the servo failed: {e})"

@@ -209,7 +209,7 @@ def test_stop_during_the_home_move_stops_it_and_nothing_moves_afterwards(rig):
     assert controller.mode == Mode.STOPPED
     assert controller.move_ended == ticket and controller.move_arrived < ticket
     assert server.mode == "idle"  # the servo was stopped: nothing more is streamed
-    assert server.commands_received == sent + 1  # stopDirectServoJoints only
+    assert server.commands_received == sent + 3  # read, hold there, stopDirectServoJoints
     q_stop = server.joints
     run(controller, lambda: False, timeout=0.5)  # the loop goes on, STOPPED: no motion
     np.testing.assert_allclose(server.joints, q_stop, atol=1e-9)

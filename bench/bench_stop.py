@@ -1,0 +1,77 @@
+#!/usr/bin/env python3
+"""Stopping time and distance of /kuka/stop during the home move (kuka.controller).
+
+The controller drives the simulated iiwa (kuka.sim_iiwa, real sockets) on the move home from a
+pose far away, at velocity_ptp 0.2 (the config's) and 1.0, and is stopped half-way, as
+kuka_test's loop does on /kuka/stop: the stop request is taken by the next step. Measured per
+run: the time from the request to the step that stopped the servo (no setpoint after it), the
+time until the simulated joints stand still (no change > 1e-6 rad over 20 ms) and the largest
+joint motion after the request [rad] and of the tool tip [mm]. Prints a table (median, max of
+the runs); the figures go to docs/kuka.md with the load average.
+"""
+
+import dataclasses
+import time
+
+import numpy as np
+
+from kuka.config import load_config
+from kuka.controller import KukaController, Mode
+from kuka.kst_client import KstClient
+from kuka.setup_ros import setupROS
+from kuka.sim_iiwa import SimIiwaServer
+
+RUNS = 5
+
+
+def one_run(teleop, rel_vel):
+    far = teleop.home.joints + np.array([0.5, -0.2, 0.2, 0.3, 0.1, -0.2, 0.3])
+    with SimIiwaServer(teleop.model, port=0, initial_joints=far) as server:
+        client = KstClient("127.0.0.1", server.port)
+        c = KukaController(client, teleop)
+        c.connect()
+        ticket = c.request_home("going home")
+        c.step()
+        duration = c._move[0].duration
+        start = time.monotonic()
+        while time.monotonic() - start < 0.5 * duration:
+            c.step()
+            time.sleep(0.001)
+        q0 = server.joints
+        requested = time.perf_counter()
+        c.stop("stop requested on /kuka/stop")
+        c.step()
+        assert c.mode == Mode.STOPPED and c.move_arrived < ticket
+        stopped = time.perf_counter() - requested
+        last, still_since = server.joints, time.perf_counter()
+        while time.perf_counter() - still_since < 0.02:
+            q = server.joints
+            if np.max(np.abs(q - last)) > 1e-6:
+                last, still_since = q, time.perf_counter()
+            time.sleep(0.0005)
+        still = still_since - requested
+        q1 = server.joints
+        tool = np.linalg.norm(
+            teleop.kinematics.fkine(q1)[:3, 3] - teleop.kinematics.fkine(q0)[:3, 3]
+        )
+        client.close()
+        return stopped, still, float(np.max(np.abs(q1 - q0))), tool * 1e3
+
+
+def main():
+    with open("/proc/loadavg") as f:
+        print(f"load average: {f.read().split()[:3]}")
+    print("velocity_ptp | servo stopped [ms] | standing still [ms] | joint [rad] | tool [mm]")
+    for rel_vel in (0.2, 1.0):
+        teleop = setupROS(dataclasses.replace(load_config(), velocity_ptp=rel_vel))
+        runs = np.array([one_run(teleop, rel_vel) for _ in range(RUNS)])
+        med, worst = np.median(runs, axis=0), np.max(runs, axis=0)
+        print(
+            f"{rel_vel:>12} | {med[0] * 1e3:.2f} (max {worst[0] * 1e3:.2f})"
+            f" | {med[1] * 1e3:.1f} (max {worst[1] * 1e3:.1f})"
+            f" | {med[2]:.5f} (max {worst[2]:.5f}) | {med[3]:.2f} (max {worst[3]:.2f})"
+        )
+
+
+if __name__ == "__main__":
+    main()
