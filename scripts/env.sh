@@ -6,12 +6,15 @@ export PATH="$_ws/.venv/bin:/usr/bin:$PATH"
 # shellcheck disable=SC1091
 source "$_ws/devel/setup.bash"
 export ROS_HOME="${ROS_HOME:-$_ws/build/ros_home}"
-# A one-machine run must not depend on the host name resolving (containers, chroots): with no
-# ROS_IP/ROS_HOSTNAME and a local (or no) master, nodes advertise themselves as localhost.
-# Two-machine set-ups set ROS_IP or ROS_HOSTNAME themselves (README).
-if [[ -z "${ROS_IP:-}${ROS_HOSTNAME:-}" ]]; then
-  case "${ROS_MASTER_URI:-http://localhost:11311}" in
-    http://localhost:*|http://127.0.0.1:*) export ROS_HOSTNAME=localhost ;;
+# Local by default: devel/setup.bash has sourced src/kuka/env-hooks/50.loopback.sh, which sets
+# ROS_HOSTNAME=localhost when neither ROS_IP nor ROS_HOSTNAME is set and the master is local
+# (the master and every node then bind to loopback only, and a host name that does not resolve
+# cannot break roslaunch). Two-machine set-ups set ROS_IP or ROS_HOSTNAME (README).
+if [[ -z "${ROS_IP:-}${ROS_HOSTNAME:-}" && -n "${ROS_MASTER_URI:-}" ]]; then
+  case "$ROS_MASTER_URI" in
+    http://localhost:* | http://127.0.0.1:*) ;;
+    *) echo "env.sh: ROS_MASTER_URI=$ROS_MASTER_URI is remote but neither ROS_IP nor" \
+      "ROS_HOSTNAME is set: nodes will listen on all interfaces (README, two machines)" >&2 ;;
   esac
 fi
 if [[ "${BASH_SOURCE[0]}" == "$0" ]]; then

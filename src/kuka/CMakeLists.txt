@@ -4,6 +4,8 @@ project(kuka)
 find_package(catkin REQUIRED COMPONENTS rospy teleop_msgs)
 
 catkin_python_setup()
+# Local by default: devel/setup.bash sources this hook (loopback unless ROS_IP/ROS_HOSTNAME).
+catkin_add_env_hooks(50.loopback SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
 catkin_package(CATKIN_DEPENDS rospy teleop_msgs)
 
 # Every executable in nodes/ (the thesis's node names) is installed with a rewritten shebang.
