@@ -5,7 +5,7 @@ With scaling_factor 8 the handle (0.07 m of its 0.075 m radius) asks for targets
 away: above the z limit, beyond both sphere limits, outside the opening angle (at 0.72 m from
 joint 2, +-30 deg is 0.42 m sideways). Every measured
 tool tip must stay inside (1 mm for servo tracking), and listener.py reports which rule acted.
-Straight down is left out: below z = 0 is rule 4, which shuts the application down by design
+Straight down is left out: below z = 0 is rule 4, which puts the robot in EMERGENCY by design
 (tested in the kuka package).
 """
 

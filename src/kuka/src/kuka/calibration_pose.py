@@ -103,13 +103,25 @@ def calibration_joints(teleop, position, q_start=None):
 
 
 def load_camera_in_flange(path=CAMERA_MOUNT_FILE):
-    """camera_rgb_optical_frame in iiwa_link_ee (4, 4) [m] from camera_mount.yaml."""
-    with open(path, encoding="utf-8") as f:
-        mount = yaml.safe_load(f)["rgb_optical_in_flange"]
-    roll, pitch, yaw = mount["rpy"]
+    """camera_rgb_optical_frame in iiwa_link_ee (4, 4) [m] from camera_mount.yaml; a missing
+    key or a value that is not 3 finite numbers is a CalibrationError naming file and key."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            mount = yaml.safe_load(f)["rgb_optical_in_flange"]
+        values = {key: np.asarray(mount[key], dtype=float) for key in ("xyz", "rpy")}
+    except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError) as e:
+        raise CalibrationError(
+            f"{path}: rgb_optical_in_flange needs xyz [m] and rpy [rad], 3 numbers each ({e!r})"
+        ) from e
+    for key, v in values.items():
+        if v.shape != (3,) or not np.all(np.isfinite(v)):
+            raise CalibrationError(
+                f"{path}: rgb_optical_in_flange.{key} = {v.tolist()}: 3 finite numbers"
+            )
+    roll, pitch, yaw = values["rpy"]
     T = np.eye(4)
     T[:3, :3] = abc_to_rotation([yaw, pitch, roll])  # URDF rpy: Rz(yaw) Ry(pitch) Rx(roll)
-    T[:3, 3] = mount["xyz"]
+    T[:3, 3] = values["xyz"]
     return T
 
 

@@ -116,6 +116,8 @@ def parse_config(data):
         raise ConfigError(f"missing key(s) {missing}")
     robot = _choice(data, "robot", ROBOTS)
     flange = _choice(data, "flange", FLANGES)
+    if not isinstance(data["ip"], str):
+        raise ConfigError(f"ip = {data['ip']!r}: must be an IPv4 address as a string")
     try:
         ip = str(ipaddress.IPv4Address(data["ip"]))
     except (ipaddress.AddressValueError, ValueError) as e:

@@ -100,3 +100,21 @@ def test_every_key_of_the_file_is_required(tmp_path):
     path.write_text("calibration_position_mm: [600, -150, 350]\nextra: 1\n")
     with pytest.raises(CalibrationError, match="exactly the key calibration_position_mm"):
         load_calibration_position(path)
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "rgb_optical_in_flange: {xyz: [0, 0, zero], rpy: [0, 0, 0]}",
+        "rgb_optical_in_flange: {xyz: [0, 0], rpy: [0, 0, 0]}",
+        "rgb_optical_in_flange: 5",
+        "depth_optical_in_rgb_optical: {}",
+    ],
+)
+def test_a_bad_camera_mount_is_a_calibration_error_naming_the_file(tmp_path, text):
+    from kuka.calibration_pose import load_camera_in_flange
+
+    path = tmp_path / "camera_mount.yaml"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(CalibrationError, match="rgb_optical_in_flange"):
+        load_camera_in_flange(path)

@@ -40,6 +40,12 @@ def test_file_keys_are_exactly_the_loader_keys_and_each_is_documented_in_the_hea
         ("robot", "LBR5"),
         ("flange", "gripper"),
         ("ip", "not-an-ip"),
+        ("ip", 3232235777),  # an integer is no address string (ipaddress would take it)
+        ("robot", ["LBR7R800"]),
+        ("flange", 3),
+        ("center_line", "x"),
+        ("z_limits", {"low": 0.04}),
+        ("max_tool_speed", "fast"),
         ("port", 0),
         ("port", 30001.5),
         ("center_line", [1.0, 0.0, 0.2]),
