@@ -2,7 +2,8 @@
 """rostest: stopping omni_node stops the robot and brings it home after time_out.
 
 The haptic stream ends, listener.py stops sending /Pose4kuka, and kuka_test.py stops the
-servo and moves home (a guarded joint trajectory) once no target has arrived for time_out (thesis 6.1, Appendix C).
+servo and moves home (a guarded joint trajectory) once no target has arrived for time_out
+(thesis 6.1, Appendix C).
 """
 
 import unittest

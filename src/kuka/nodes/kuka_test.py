@@ -1,20 +1,26 @@
 #!/usr/bin/env python3
-"""kuka_test.py (thesis 6.1.1, 7, Appendices C, D.2): [calibration,] home PTP, then the loop.
+"""kuka_test.py (thesis 6.1.1, 7, Appendices C, D.2): [calibration,] home, then the loop.
 
 Start-up sequence (thesis chapter 7): the workspace centre comes from KukaTWS.csv
 (~ws_center_source "file") or from the latched /kuka/ws_center (PoseStamped, iiwa_link_0, m;
-"topic"). With ~calibration_position the robot first moves PTP (velocity_ptp, mode HOMING,
-reason "calibrating") to that tool-tip pose facing down, calls ~calibrate_service
+"topic"). With ~calibration_position the robot first moves (mode HOMING, reason
+"calibrating") to that tool-tip pose facing down, calls ~calibrate_service
 (teleop_msgs/Calibrate, frames 0) and waits up to ~ws_center_timeout for a /kuka/ws_center
 stamped after reaching the pose; setupROS then uses that centre. The latched /kuka/home_pose
 (PoseStamped, iiwa_link_0: the home tool-tip pose, the haptic mapping's anchor) is published
-once home is known, then the robot moves PTP home (reason "going home") -> AT_HOME.
+once home is known, then the robot moves home (reason "going home") -> AT_HOME. Every move is
+a jerk-limited joint trajectory through the guarded direct servo (kuka.controller; a KST PTP
+cannot be interrupted), so /kuka/stop, EMERGENCY and /joint_states work in every phase.
 
-Connects with the KST client to ~robot_ip:~port (sim: 127.0.0.1); after homing a loop thread
-runs kuka.controller.KukaController (latest target -> IK -> checks ->
-sendJointsPositions). Publishes /kuka/state (teleop_msgs/KukaState), /joint_states (measured,
-iiwa_joint_1..7) and the latched /kuka/at_home (std_msgs/Bool); offers /kuka/stop
-(std_srvs/Trigger). On shutdown: stop the servo, PTP home, close.
+Connects with the KST client to ~robot_ip:~port (sim: 127.0.0.1); a loop thread runs
+kuka.controller.KukaController from the connection on (it alone talks to the robot).
+Publishes /kuka/state (teleop_msgs/KukaState), /joint_states (measured, iiwa_joint_1..7), the
+latched /kuka/at_home (std_msgs/Bool) and /kuka/dropped_targets (teleop_msgs/SampleDrops:
+/Pose4kuka glitches, kuka.sample_filter); subscribes /Pose4kuka, /kuka/workspace_status (rule
+4 -> EMERGENCY) and /HapticDev/state; offers std_srvs/Trigger /kuka/stop, /kuka/reset,
+/kuka/home, /kuka/recalibrate (docs/kuka.md, Safety; kuka.reset_policy). A start-up move
+interrupted by a stop or an EMERGENCY leaves the node running, halted. On shutdown: home
+(from AT_HOME / REAL_TIME / HOMING only), stop the servo, close.
 Params: ~config, ~ws_center_file (as listener.py), ~sim (true), ~robot_ip ("" = the config's
 ip), ~port (the config's port), ~port_param (name of a parameter holding the port, e.g.
 /sim_iiwa/bound_port, waited for; tests use it with a free port), ~publish_rate (50 Hz),
@@ -24,7 +30,8 @@ ip), ~port (the config's port), ~port_param (name of a parameter holding the por
 ~ws_center_source topic), ~calibrate_service ("/camera/calibrate"; "" = do not call, only
 wait), ~ws_center_timeout (120 s), ~publish_commands (false; true: /kuka/command,
 sensor_msgs/JointState, header.stamp = the haptic stamp of the target that produced the
-command, position = the joints sent [rad], one message per servo command).
+command, position = the joints sent [rad], one message per servo command), ~max_sample_age
+(0.01 s, of the /Pose4kuka stamps).
 """
 
 import sys

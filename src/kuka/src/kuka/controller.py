@@ -315,7 +315,9 @@ class KukaController:
         self._move = None
         with self._lock:
             self._target = None
-        if self.mode == Mode.EMERGENCY and mode == Mode.STOPPED:
+        if self.mode == Mode.EMERGENCY:  # keep the first cause; a link fault is appended
+            if mode == Mode.EMERGENCY or reason in self.reason:
+                return
             mode, reason = Mode.EMERGENCY, f"{self.reason}; then {reason}"
         self._set_mode(mode, reason)
 

@@ -276,3 +276,14 @@ def test_joints_are_read_during_every_move(rig):
     assert run(controller, record)
     distinct = {tuple(np.round(r, 4)) for r in readings}
     assert len(distinct) > 10
+
+
+def test_an_emergency_keeps_its_first_cause(rig):
+    _, controller = rig
+    controller.connect_and_home()
+    controller.emergency("rule 4: first")
+    controller.step()
+    for i in range(3):  # a forbidden stream at 1 kHz must not rewrite (and re-log) the reason
+        controller.emergency(f"rule 4: sample {i}")
+        controller.step()
+    assert (controller.mode, controller.reason) == (Mode.EMERGENCY, "rule 4: first")
