@@ -17,6 +17,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Bool
+from std_srvs.srv import Trigger
 
 from kuka import conversions
 from kuka.calibration_pose import parse_calibration_position
@@ -125,6 +126,38 @@ class KukaSimCalibration(unittest.TestCase):
         self.wait(mapped, "a /Pose4kuka")
         np.testing.assert_allclose(
             conversions.position(self.target.pose.position), home[:3, 3], atol=1e-9
+        )
+
+    def test_then_recalibrate_moves_back_calibrates_and_homes_to_the_new_centre(self):
+        self.wait(lambda: self.home_pose is not None, "the first home")
+        self.wait(
+            lambda: self.state is not None and self.state.mode == KukaState.AT_HOME, "AT_HOME"
+        )
+        type(self).called = threading.Event()
+        rospy.wait_for_service("/kuka/recalibrate", timeout=30.0)
+        recalibrate = rospy.ServiceProxy("/kuka/recalibrate", Trigger)
+        response = recalibrate()
+        self.assertTrue(response.success, response.message)
+        self.assertFalse(recalibrate().success)  # one sequence at a time
+        self.wait(self.called.is_set, "the second /camera/calibrate call")
+        np.testing.assert_allclose(self.tool_at_call, self.calibration, atol=1e-3)
+        self.assertEqual(self.mode_at_call, (KukaState.HOMING, "calibrating"))
+        moved = CENTRE + np.array([0.01, -0.005, 0.0])
+        msg = PoseStamped(pose=conversions.matrix_to_pose(np.eye(4)))
+        msg.pose.position = conversions.to_point(moved)
+        msg.header.stamp, msg.header.frame_id = rospy.Time.now(), "iiwa_link_0"
+        self.ws_center.publish(msg)
+        target = moved + [0, 0, HOME_OFFSET_Z]
+
+        def new_home():
+            home = conversions.position(self.home_pose.pose.position)
+            return np.linalg.norm(home - target) < 1e-9
+
+        self.wait(new_home, "/kuka/home_pose at the new centre")
+        self.wait(
+            lambda: self.state.mode == KukaState.AT_HOME
+            and np.linalg.norm(self.tool() - target) < 1e-3,
+            "AT_HOME at the new home",
         )
 
 
