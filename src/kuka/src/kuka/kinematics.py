@@ -105,6 +105,9 @@ class Kinematics:
         self._frame = kdl.Frame()
         self._J = kdl.Jacobian(7)
         self.limits = model.position_limits.copy()
+        from kuka.fast_ik import FastChain  # issue 13: compiled FK/IK, None = the KDL code below
+
+        self.fast = FastChain.from_kdl(self.chain)
 
     def _set(self, q):
         for i in range(7):
@@ -112,6 +115,8 @@ class Kinematics:
 
     def fkine(self, q):
         """Tool-tip pose (4, 4) in iiwa_link_0 for joints q (7,) [rad]."""
+        if self.fast is not None:
+            return self.fast.fkine(q)
         self._set(q)
         return self._fkine_set()
 
@@ -140,6 +145,8 @@ class Kinematics:
             raise IkError(f"q_start = {q.tolist()}: must be finite")
         if not np.all((w == 0) | (w == 1)) or not w.any():
             raise IkError(f"w_task = {w.tolist()}: each element 0 or 1, at least one 1")
+        if self.fast is not None:
+            return IkResult(*self.fast.ikine(T_target, q, w, self.limits, max_iterations))
         lo, hi = -self.limits, self.limits
         q = np.minimum(np.maximum(q, lo), hi)
         q_rest = q.copy()

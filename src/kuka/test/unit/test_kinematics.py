@@ -12,6 +12,18 @@ ROBOTS = ["LBR7R800", "LBR14R820"]
 TOOL_LENGTH = 0.2497
 
 
+@pytest.fixture(autouse=True, params=["compiled", "pure_python"])
+def ik_path(request, monkeypatch):
+    """Every test runs on both paths: numba (kuka.fast_ik) and the PyKDL fallback."""
+    from kuka import accel
+
+    if request.param == "compiled" and not accel.enabled():
+        pytest.skip(f"compiled path unavailable: {accel.status()}")
+    if request.param == "pure_python":
+        monkeypatch.setenv(accel.ENV_FORCE_FALLBACK, "1")
+    return request.param
+
+
 def kinematics(robot):
     return Kinematics(load_robot_model(robot), TOOL_LENGTH)
 

@@ -1,0 +1,280 @@
+"""Compiled FK and IK of a KDL chain (issue 13): the same algorithm as kuka.kinematics, in numba.
+
+kuka.kinematics.Kinematics spends most of an IK solve in PyKDL's per-element access (a Python
+call per matrix entry). Here the chain is read once into arrays, whatever way it was built
+(DH or URDF): for each segment its frame at q = 0 (``F``, 4x4) and, for a revolute joint, its
+axis ``a`` and a point ``o`` on it in the segment's parent frame, so that
+
+    pose_i(q) = Screw(a, o, q) * F,    Screw = [R(a, q), o - R(a, q) o]
+
+(KDL's Segment::pose with scale 1, offset 0). ``FastChain.from_kdl`` checks this model against
+KDL's own FK at random joints and refuses (None) when it does not match, so a chain this
+module does not understand keeps the KDL path. The IK is Appendix C exactly as
+Kinematics.ikine does it (the same constants, step clipping, null space and stopping rule);
+its results equal the PyKDL fallback's to rounding (the tests compare both).
+Units: metres, radians; q (7,), poses (4, 4).
+"""
+
+import math
+
+import numpy as np
+import PyKDL as kdl  # noqa: N813 (the usual alias)
+
+from kuka import accel
+from kuka.kinematics import (
+    DAMPING,
+    LIMIT_ZONE,
+    MAX_STEP,
+    NULL_GAIN_LIMIT,
+    NULL_GAIN_REST,
+    TOL_POSITION,
+    TOL_ROTATION,
+)
+
+
+@accel.jit
+def _mm(A, B):
+    """A @ B by loops: numba's @ calls BLAS through SciPy, which the project does not need."""
+    C = np.zeros((A.shape[0], B.shape[1]))
+    for i in range(A.shape[0]):
+        for k in range(A.shape[1]):
+            a = A[i, k]
+            for j in range(B.shape[1]):
+                C[i, j] += a * B[k, j]
+    return C
+
+
+@accel.jit
+def _mv(A, x):
+    """A @ x by loops (see _mm)."""
+    y = np.zeros(A.shape[0])
+    for i in range(A.shape[0]):
+        for k in range(A.shape[1]):
+            y[i] += A[i, k] * x[k]
+    return y
+
+
+@accel.jit
+def _fkine(F, axes, points, revolute, q, with_jacobian, J):
+    """Tool pose (4, 4); fills J (6, n) at the tool tip in the base frame when asked."""
+    T = np.eye(4)
+    n_seg = F.shape[0]
+    origins = np.zeros((q.shape[0], 3))
+    wz = np.zeros((q.shape[0], 3))
+    j = 0
+    for s in range(n_seg):
+        if revolute[s]:
+            a, o = axes[s], points[s]
+            c, si = math.cos(q[j]), math.sin(q[j])
+            v = 1.0 - c
+            R = np.empty((3, 3))
+            R[0, 0] = c + a[0] * a[0] * v
+            R[0, 1] = a[0] * a[1] * v - a[2] * si
+            R[0, 2] = a[0] * a[2] * v + a[1] * si
+            R[1, 0] = a[1] * a[0] * v + a[2] * si
+            R[1, 1] = c + a[1] * a[1] * v
+            R[1, 2] = a[1] * a[2] * v - a[0] * si
+            R[2, 0] = a[2] * a[0] * v - a[1] * si
+            R[2, 1] = a[2] * a[1] * v + a[0] * si
+            R[2, 2] = c + a[2] * a[2] * v
+            S = np.eye(4)
+            S[:3, :3] = R
+            for r in range(3):
+                S[r, 3] = o[r] - (R[r, 0] * o[0] + R[r, 1] * o[1] + R[r, 2] * o[2])
+            if with_jacobian:
+                for r in range(3):
+                    wz[j, r] = T[r, 0] * a[0] + T[r, 1] * a[1] + T[r, 2] * a[2]
+                    origins[j, r] = T[r, 0] * o[0] + T[r, 1] * o[1] + T[r, 2] * o[2] + T[r, 3]
+            T = _mm(_mm(T, S), F[s])
+            j += 1
+        else:
+            T = _mm(T, F[s])
+    if with_jacobian:
+        for k in range(j):
+            d0 = T[0, 3] - origins[k, 0]
+            d1 = T[1, 3] - origins[k, 1]
+            d2 = T[2, 3] - origins[k, 2]
+            w = wz[k]
+            J[0, k] = w[1] * d2 - w[2] * d1
+            J[1, k] = w[2] * d0 - w[0] * d2
+            J[2, k] = w[0] * d1 - w[1] * d0
+            J[3, k], J[4, k], J[5, k] = w[0], w[1], w[2]
+    return T
+
+
+@accel.jit
+def _rotation_vector(R):
+    """As kuka.kinematics.rotation_vector."""
+    cos_angle = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
+    v = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    s = math.hypot(v[0], math.hypot(v[1], v[2]))
+    if s < 1e-6 and cos_angle < 0.0:
+        B = R + np.eye(3)
+        best, best_norm = 0, -1.0
+        for c in range(3):
+            norm = math.sqrt(B[0, c] ** 2 + B[1, c] ** 2 + B[2, c] ** 2)
+            if norm > best_norm:
+                best, best_norm = c, norm
+        return math.pi * B[:, best] / best_norm
+    if s < 1e-300:
+        return np.zeros(3)
+    return math.atan2(0.5 * s, cos_angle) * v / s
+
+
+@accel.jit
+def _solve(A, b):
+    """x with A x = b (m x m), Gaussian elimination with partial pivoting (as LAPACK gesv)."""
+    m = b.shape[0]
+    M = A.copy()
+    x = b.copy()
+    for k in range(m):
+        p = k
+        for r in range(k + 1, m):
+            if abs(M[r, k]) > abs(M[p, k]):
+                p = r
+        if p != k:
+            for c in range(m):
+                M[k, c], M[p, c] = M[p, c], M[k, c]
+            x[k], x[p] = x[p], x[k]
+        for r in range(k + 1, m):
+            f = M[r, k] / M[k, k]
+            for c in range(k, m):
+                M[r, c] -= f * M[k, c]
+            x[r] -= f * x[k]
+    for k in range(m - 1, -1, -1):
+        acc = x[k]
+        for c in range(k + 1, m):
+            acc -= M[k, c] * x[c]
+        x[k] = acc / M[k, k]
+    return x
+
+
+@accel.jit
+def _ikine(F, axes, points, revolute, limits, T_target, q_start, w, max_iterations):
+    """Appendix C local IK -> (q, converged, iterations, position error, rotation error)."""
+    n = q_start.shape[0]
+    q = np.minimum(np.maximum(q_start, -limits), limits)
+    q_rest = q.copy()
+    rows = np.flatnonzero(w != 0.0)
+    m = rows.shape[0]
+    p_t, R_t = T_target[:3, 3].copy(), T_target[:3, :3].copy()
+    J_full = np.zeros((6, n))
+    e = np.zeros(6)
+    e_pos = e_rot = math.inf
+    for iteration in range(max_iterations + 1):
+        T = _fkine(F, axes, points, revolute, q, iteration < max_iterations, J_full)
+        rv = _rotation_vector(_mm(R_t, T[:3, :3].T))
+        for r in range(3):
+            e[r] = (p_t[r] - T[r, 3]) * w[r]
+            e[3 + r] = rv[r] * w[3 + r]
+        e_pos = math.sqrt(e[0] ** 2 + e[1] ** 2 + e[2] ** 2)
+        e_rot = math.sqrt(e[3] ** 2 + e[4] ** 2 + e[5] ** 2)
+        if e_pos < TOL_POSITION and e_rot < TOL_ROTATION:
+            return q, True, iteration, e_pos, e_rot
+        if iteration == max_iterations:
+            break
+        J = J_full[rows]
+        Jt = J.T.copy()
+        JJt = _mm(J, Jt)
+        damped = JJt.copy()
+        barely = JJt.copy()
+        for r in range(m):
+            damped[r, r] += DAMPING**2
+            barely[r, r] += 1e-10
+        depth = np.maximum(np.abs(q) - (limits - LIMIT_ZONE), 0.0)
+        dq0 = NULL_GAIN_REST * (q_rest - q) - NULL_GAIN_LIMIT / LIMIT_ZONE * np.sign(q) * depth
+        dq = _mv(Jt, _solve(damped, e[rows]))
+        dq += dq0 - _mv(Jt, _solve(barely, _mv(J, dq0)))
+        largest = np.max(np.abs(dq))
+        if largest > MAX_STEP:
+            dq *= MAX_STEP / largest
+        q = np.minimum(np.maximum(q + dq, -limits), limits)
+    return q, False, max_iterations, e_pos, e_rot
+
+
+class FastChain:
+    """A KDL chain as arrays, with compiled fkine / jacob0 / ikine (see the module docstring)."""
+
+    def __init__(self, F, axes, points, revolute):
+        self.F, self.axes, self.points = F, axes, points
+        self.revolute = revolute
+        self.n_joints = int(revolute.sum())
+        self._J = np.zeros((6, self.n_joints))
+
+    @classmethod
+    def from_kdl(cls, chain, check_seed=0):
+        """FastChain of a PyKDL chain, or None when compiled paths are off or the chain has a
+        joint this model does not reproduce (checked against KDL at random joints)."""
+        if not accel.enabled():
+            return None
+        F, axes, points, revolute = [], [], [], []
+        for i in range(chain.getNrOfSegments()):
+            seg = chain.getSegment(i)
+            joint = seg.getJoint()
+            kind = joint.getType()
+            if kind not in (kdl.Joint.Fixed, kdl.Joint.RotAxis, kdl.Joint.RotX) and kind not in (
+                kdl.Joint.RotY,
+                kdl.Joint.RotZ,
+            ):
+                return None  # prismatic joints: not in an iiwa
+            is_rev = kind != kdl.Joint.Fixed
+            a, o = (joint.JointAxis(), joint.JointOrigin()) if is_rev else ((0, 0, 1), (0, 0, 0))
+            f = seg.pose(0.0)
+            M, p = f.M, f.p
+            F.append([[M[r, 0], M[r, 1], M[r, 2], p[r]] for r in range(3)] + [[0, 0, 0, 1]])
+            axes.append([a[0], a[1], a[2]])
+            points.append([o[0], o[1], o[2]])
+            revolute.append(is_rev)
+        fast = cls(
+            np.array(F, dtype=float),
+            np.array(axes, dtype=float),
+            np.array(points, dtype=float),
+            np.array(revolute, dtype=np.bool_),
+        )
+        if not fast._matches_kdl(chain, check_seed):
+            return None
+        return fast
+
+    def _matches_kdl(self, chain, seed):
+        n = chain.getNrOfJoints()
+        if n != self.n_joints:
+            return False
+        fk = kdl.ChainFkSolverPos_recursive(chain)
+        q_kdl, frame = kdl.JntArray(n), kdl.Frame()
+        rng = np.random.default_rng(seed)
+        for _ in range(5):
+            q = rng.uniform(-3.0, 3.0, n)
+            for i in range(n):
+                q_kdl[i] = q[i]
+            fk.JntToCart(q_kdl, frame)
+            T = self.fkine(q)
+            M, p = frame.M, frame.p
+            K = np.array([[M[r, 0], M[r, 1], M[r, 2], p[r]] for r in range(3)])
+            if not np.allclose(T[:3], K, atol=1e-12, rtol=0.0):
+                return False
+        return True
+
+    def fkine(self, q):
+        """Tool pose (4, 4) for joints q (n,) [rad]."""
+        q = np.asarray(q, dtype=float)
+        return _fkine(self.F, self.axes, self.points, self.revolute, q, False, self._J)
+
+    def jacob0(self, q):
+        """Geometric Jacobian (6, n) at the tool tip in the base frame."""
+        J = np.zeros((6, self.n_joints))
+        _fkine(self.F, self.axes, self.points, self.revolute, np.asarray(q, float), True, J)
+        return J
+
+    def ikine(self, T_target, q_start, w, limits, max_iterations):
+        """(q, converged, iterations, e_pos, e_rot) of Appendix C; inputs already validated."""
+        return _ikine(
+            self.F,
+            self.axes,
+            self.points,
+            self.revolute,
+            np.asarray(limits, dtype=float),
+            np.ascontiguousarray(T_target, dtype=float),
+            np.asarray(q_start, dtype=float),
+            np.asarray(w, dtype=float),
+            int(max_iterations),
+        )
