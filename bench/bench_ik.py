@@ -1,16 +1,20 @@
-"""IK time per solve, warm-started along a smooth trajectory at the control rate, vs a baseline
-of the thesis code's IK (plain pseudo-inverse, step 0.9, up to 1500 iterations); then the full
-real-time loop (IK + sendJointsPositions) against SimIiwaServer over loopback.
+"""IK time per solve, warm-started along a smooth trajectory at the control rate: the compiled
+path (kuka.fast_ik, numba) against the PyKDL code it replaces (the fallback, forced with
+TELEOP_PURE_PYTHON=1) in the same run, and a baseline of the thesis code's IK (plain
+pseudo-inverse, step 0.9, up to 1500 iterations); then the full real-time loop (IK +
+sendJointsPositions) against SimIiwaServer over loopback. The load average is printed.
 Run: scripts/env.sh python bench/bench_ik.py  (writes docs/bench/ik.md)
 """
 
+import os
 import time
 from pathlib import Path
 
 import numpy as np
 
+from kuka import accel
 from kuka.config import load_config
-from kuka.kinematics import TOL_POSITION, TOL_ROTATION, rotation_vector
+from kuka.kinematics import TOL_POSITION, TOL_ROTATION, Kinematics, rotation_vector
 from kuka.kst_client import KstClient
 from kuka.setup_ros import setupROS
 from kuka.sim_iiwa import SimIiwaServer
@@ -54,15 +58,32 @@ def time_solver(solve, poses, q0):
 def main():
     teleop = setupROS(load_config())
     kin = teleop.kinematics
+    os.environ[accel.ENV_FORCE_FALLBACK] = "1"
+    kin_old = Kinematics(teleop.model, teleop.config.tool_length)  # the PyKDL code
+    del os.environ[accel.ENV_FORCE_FALLBACK]
     poses = trajectory(teleop.home, int(RATE * SECONDS))
 
-    def ours(T, q):
-        r = kin.ikine(T, q)
-        assert r.converged
-        return r.q, r.iterations
+    def solver(k):
+        def solve(T, q):
+            r = k.ikine(T, q)
+            assert r.converged
+            return r.q, r.iterations
 
-    t_ours, it_ours = time_solver(ours, poses, teleop.home.joints)
-    t_base, it_base = time_solver(lambda T, q: baseline_ik(kin, T, q), poses, teleop.home.joints)
+        return solve
+
+    solver(kin)(poses[0], teleop.home.joints)  # compiles (or loads the cache) outside the timing
+    # interleaved rounds, so both paths see the same machine load
+    t_ours, it_ours, t_old, it_old = [], [], [], []
+    for chunk in np.array_split(np.arange(len(poses)), 6):
+        for k, times, its in ((kin, t_ours, it_ours), (kin_old, t_old, it_old)):
+            t, it = time_solver(solver(k), poses[chunk], teleop.home.joints)
+            times.append(t)
+            its.append(it)
+    t_ours, it_ours = np.concatenate(t_ours), np.concatenate(it_ours)
+    t_old, it_old = np.concatenate(t_old), np.concatenate(it_old)
+    t_base, it_base = time_solver(
+        lambda T, q: baseline_ik(kin_old, T, q), poses, teleop.home.joints
+    )
     with SimIiwaServer(teleop.model, port=0, initial_joints=teleop.home.joints) as server:
         client = KstClient("127.0.0.1", server.port)
         client.connect()
@@ -77,22 +98,30 @@ def main():
         client.realTime_stopDirectServoJoints()
         client.close()
     rows = [
-        ("IK median [us]", np.median(t_ours), np.median(t_base)),
-        ("IK p99 [us]", np.percentile(t_ours, 99), np.percentile(t_base, 99)),
-        ("iterations median", np.median(it_ours), np.median(it_base)),
-        ("iterations max", it_ours.max(), it_base.max()),
+        ("IK median [us]", np.median(t_ours), np.median(t_old), np.median(t_base)),
+        ("IK p99 [us]", *(np.percentile(t, 99) for t in (t_ours, t_old, t_base))),
+        ("iterations median", np.median(it_ours), np.median(it_old), np.median(it_base)),
+        ("iterations max", it_ours.max(), it_old.max(), it_base.max()),
     ]
+    load = os.getloadavg()
+
+    def ratio(a, b):
+        return f"{b / a:.2f}" if a else "-"
+
     lines = [
         "## IK and real-time loop (bench/bench_ik.py)",
         "",
         f"Warm-started solves along a 3 cm Lissajous trajectory at {RATE:.0f} Hz, "
-        f"{len(poses)} poses, LBR7R800, tolerance 1 um / 1e-5 rad. Provisional: shared machine.",
+        f"{len(poses)} poses, LBR7R800, tolerance 1 um / 1e-5 rad. Compiled path: "
+        f"{accel.status()}; the PyKDL code (the fallback) timed in interleaved rounds of the "
+        f"same run. 1-min load average {load[0]:.2f} at the end (shared machine: provisional).",
         "",
-        "| figure | ours (damped, null space) | baseline (thesis: pinv, step 0.9) | ratio |",
-        "|---|---|---|---|",
+        "| figure | compiled (kuka.fast_ik) | PyKDL (old code, fallback) | old / compiled "
+        "| thesis baseline (pinv, step 0.9, PyKDL) | baseline / compiled |",
+        "|---|---|---|---|---|---|",
     ]
-    for name, a, b in rows:
-        lines.append(f"| {name} | {a:.1f} | {b:.1f} | {b / a if a else float('nan'):.2f} |")
+    for name, a, b, c in rows:
+        lines.append(f"| {name} | {a:.1f} | {b:.1f} | {ratio(a, b)} | {c:.1f} | {ratio(a, c)} |")
     lines += [
         "",
         f"Real-time loop (IK + sendJointsPositions, SimIiwaServer over loopback): "
