@@ -25,6 +25,7 @@ sys.path.insert(0, str(ROOT / "src" / "omni" / "test" / "unit"))
 
 from conftest import Scene  # noqa: E402  (the thesis scene of the unit tests)
 
+from kuka import accel  # noqa: E402
 from omni.haptic_loop import HapticLoop, LoopStatistics  # noqa: E402
 from omni.mesh_generator import funnel_guide, prism_with_hole  # noqa: E402
 from omni.scene import build_scene  # noqa: E402
@@ -79,16 +80,32 @@ class Refined(Scene):
         )
 
 
-def render_section():
+def render_section(rounds=5):
+    """Per scene: (label, triangles, compiled costs, old-code costs) [us]. The old code is the
+    numpy fallback (TELEOP_PURE_PYTHON=1); both are timed in interleaved rounds of one run."""
     from conftest import CENTER_LINE, WS_CENTER
 
     Refined.scene_ws, Refined.scene_cl = WS_CENTER, CENTER_LINE
     rows = []
     for label, cls in (("thesis scene", Scene), ("refined meshes", Refined)):
-        grid, naive = cls(use_grid=True), cls(use_grid=False)
-        pts = trajectory(grid)
-        g, a = time_render(grid, pts), time_render(naive, pts)
-        rows.append((label, len(grid.scene.collider.triangles), g, a))
+        fast = cls()
+        os.environ[accel.ENV_FORCE_FALLBACK] = "1"
+        old = cls()
+        del os.environ[accel.ENV_FORCE_FALLBACK]
+        assert old.scene.renderer.fast is None
+        pts = trajectory(fast)
+        costs = {id(fast): [], id(old): []}
+        for _ in range(rounds):
+            for world in (fast, old):
+                costs[id(world)].append(time_render(world, pts))
+        rows.append(
+            (
+                label,
+                len(fast.scene.collider.triangles),
+                np.concatenate(costs[id(fast)]),
+                np.concatenate(costs[id(old)]),
+            )
+        )
     return rows
 
 
@@ -213,17 +230,20 @@ def main():
         f"{load[0]:.2f} / {load[1]:.2f} at the end), "
         f"`--duration {args.duration:g} --priority {args.priority}`.",
         "",
-        "One render step (proxy + viscosity) along 6000 device positions: free space, descent",
-        "in the funnel, sliding on the prism. Target <= 200 us.",
+        "One render step (proxy + viscosity, HapticScene.force) along 6000 device positions: free",
+        "space, descent in the funnel, sliding on the prism; 5 interleaved rounds of the compiled",
+        f"step ({accel.status()}, omni.fast_render) and of the old numpy code (the fallback,",
+        "TELEOP_PURE_PYTHON=1). Target (issue 13) <= 100 us mean, <= 300 us p99.",
         "",
-        "| scene | triangles | grid mean / p99 [us] | all triangles mean / p99 [us] | ratio |",
+        "| scene | triangles | compiled mean / p99 [us] | old code mean / p99 [us] "
+        "| old / compiled (mean) |",
         "|---|---|---|---|---|",
     ]
     for label, n, g, a in rows:
         lines.append(
-            f"| {label} | {n} | {g.mean():.0f} / {np.percentile(g, 99):.0f} | "
+            f"| {label} | {n} | {g.mean():.1f} / {np.percentile(g, 99):.1f} | "
             f"{a.mean():.0f} / {np.percentile(a, 99):.0f} | "
-            f"{a.mean() / g.mean():.2f} |"
+            f"{a.mean() / g.mean():.1f} |"
         )
     rate = 1.0 / periods.mean()
     lines += [

@@ -14,6 +14,7 @@ import itertools
 import numpy as np
 
 from omni.device import clamp_norm
+from omni.fast_render import FastProxy
 
 
 class RenderingError(ValueError):
@@ -63,6 +64,8 @@ class ProxyRenderer:
         self.proxy = np.zeros(3)
         self.contacts = []  # triangle indices constraining the proxy in the last step
         self.enabled = True
+        # issue 13: the compiled step (None: this module's numpy code, the fallback)
+        self.fast = FastProxy.from_collider(collider)
 
     def reset(self, position):
         """Put the proxy at ``position`` (3,) [m] (free space assumed) and clear the contacts."""
@@ -76,6 +79,9 @@ class ProxyRenderer:
             self.reset(device)
             return np.zeros(3)
         c = self.collider
+        if self.fast is not None:
+            proxy, contacts = self.fast.step(self.proxy, device, self.epsilon, self.max_iterations)
+            return self._contact_force(proxy, contacts, device)
         proxy = self.proxy
         goal = device
         contacts = []
@@ -98,11 +104,15 @@ class ProxyRenderer:
             goal = project_on_planes(device, normals[-3:], offsets[-3:])
             if goal is None:
                 break
+        return self._contact_force(proxy, contacts, device)
+
+    def _contact_force(self, proxy, contacts, device):
+        """Keep the step's proxy and contacts; F = k (proxy - device) clamped [N]."""
         self.proxy = proxy
         self.contacts = contacts
         if not contacts:
             return np.zeros(3)
-        k_contact = self.stiffness[c.object_ids[contacts]].max()
+        k_contact = self.stiffness[self.collider.object_ids[contacts]].max()
         return clamp_norm(k_contact * (proxy - device), self.max_force)
 
     def contact_objects(self):

@@ -58,6 +58,20 @@ class Scene:
         return np.linalg.solve(self.A, np.asarray(p_h, float) - self.b)
 
 
-@pytest.fixture(scope="module")
-def world():
-    return Scene()
+@pytest.fixture(scope="module", params=["compiled", "pure_python"])
+def world(request):
+    """The scene, once with the compiled proxy step (omni.fast_render), once with the numpy
+    fallback (TELEOP_PURE_PYTHON=1): every test using it runs on both."""
+    from kuka import accel
+
+    if request.param == "compiled":
+        if not accel.enabled():
+            pytest.skip(f"compiled path unavailable: {accel.status()}")
+        scene = Scene()
+        assert scene.scene.renderer.fast is not None
+        return scene
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv(accel.ENV_FORCE_FALLBACK, "1")
+        scene = Scene()
+    assert scene.scene.renderer.fast is None
+    return scene
