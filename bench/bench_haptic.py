@@ -144,7 +144,37 @@ def free_port():
         return s.getsockname()[1]
 
 
-def loop_section(duration, priority):
+#: (label, spin [s], others_priority): the loop as it was, and as omni_node runs it now
+VARIANTS = [
+    ("before: spin 300 us, other threads at normal priority", 0.0003, 0),
+    ("now: spin 50 us, timer slack 1 us, other threads at SCHED_FIFO 5", 0.00005, 5),
+]
+
+
+def normal_threads():
+    """Every thread of this process back to SCHED_OTHER (between variants)."""
+    for tid in os.listdir("/proc/self/task"):
+        with contextlib.suppress(OSError):
+            os.sched_setscheduler(int(tid), os.SCHED_OTHER, os.sched_param(0))
+
+
+class GcWatch:
+    """Durations [s] of the garbage collector's passes, by generation (gc.callbacks)."""
+
+    def __init__(self):
+        self.pauses, self._t = [], None
+
+    def __call__(self, phase, info):
+        if phase == "start":
+            self._t = time.perf_counter()
+        elif self._t is not None:
+            self.pauses.append((info["generation"], time.perf_counter() - self._t))
+
+
+def loop_section(duration, priority, rounds=2):
+    """{variant label: (periods [s], overruns, notes, cpu share, gc pauses)}, interleaved."""
+    import gc
+
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI=f"http://localhost:{port}")
     os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
@@ -155,6 +185,7 @@ def loop_section(duration, priority):
         stderr=subprocess.DEVNULL,
     )
     hz = None
+    results = {label: [[], 0, "", [], []] for label, _, _ in VARIANTS}
     try:
         time.sleep(2.0)
         import rospy
@@ -173,39 +204,57 @@ def loop_section(duration, priority):
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
         )
-        world = Scene()
-        device = SimulatedSigma7()
-        device.open()
-        controller = HapticController(world.scene, SIGMA7)
-        controller.machine.state = 1  # MAIN_LOOP: the full scene is rendered
-        pose, wrench = PoseStamped(), WrenchStamped()
-        count = [0]
-
-        def on_step(s):
-            count[0] += 1
-            stamp = rospy.Time.from_sec(s.stamp)
-            cv.fill_pose(pose, stamp, s.position, s.rotation)
-            pub_pose.publish(pose)
-            if count[0] % 10 == 0:
-                cv.fill_wrench(wrench, stamp, s.force)
-                pub_force.publish(wrench)
-
-        loop = HapticLoop(device, controller, 1000.0, 0.0003, on_step=on_step, priority=priority)
-        loop.stats = LoopStatistics(loop.period, window=int(duration * 1100) + 100)
         time.sleep(2.0)  # subscriber connects
-        world.scene.reset(device.get_position())
-        loop.start()
-        t0 = time.perf_counter()
-        while (t := time.perf_counter() - t0) < duration:  # the hand sweeps the scene
-            a = 2 * np.pi * t / 6.0
-            device.set_hand_position(
-                world.h([0.03 * np.cos(a), 0.03 * np.sin(a), 0.01 + 0.03 * np.sin(a / 3)])
-            )
-            time.sleep(0.01)
-        loop.stop()
-        periods = np.array(loop.stats.periods)
+        pose, wrench = PoseStamped(), WrenchStamped()
+        seconds = duration / (rounds * len(VARIANTS))
+        for _ in range(rounds):
+            for label, spin, others in VARIANTS:
+                world = Scene()
+                device = SimulatedSigma7()
+                device.open()
+                controller = HapticController(world.scene, SIGMA7)
+                controller.machine.state = 1  # MAIN_LOOP: the full scene is rendered
+                count = [0]
+
+                def on_step(s, count=count):
+                    count[0] += 1
+                    stamp = rospy.Time.from_sec(s.stamp)
+                    cv.fill_pose(pose, stamp, s.position, s.rotation)
+                    pub_pose.publish(pose)
+                    if count[0] % 10 == 0:
+                        cv.fill_wrench(wrench, stamp, s.force)
+                        pub_force.publish(wrench)
+
+                loop = HapticLoop(
+                    device, controller, 1000.0, spin, on_step=on_step, priority=priority,
+                    others_priority=others if priority > others else 0,
+                )  # fmt: skip
+                loop.stats = LoopStatistics(loop.period, window=int(seconds * 1100) + 100)
+                world.scene.reset(device.get_position())
+                cpu0, t0 = time.process_time(), time.perf_counter()
+                loop.start()  # its own gc.collect() + freeze come before the watch
+                watch = GcWatch()
+                gc.callbacks.append(watch)
+                while (t := time.perf_counter() - t0) < seconds:  # the hand sweeps the scene
+                    a = 2 * np.pi * t / 6.0
+                    device.set_hand_position(
+                        world.h([0.03 * np.cos(a), 0.03 * np.sin(a), 0.01 + 0.03 * np.sin(a / 3)])
+                    )
+                    time.sleep(0.01)
+                loop.stop()
+                share = (time.process_time() - cpu0) / (time.perf_counter() - t0)
+                gc.callbacks.remove(watch)
+                normal_threads()
+                r = results[label]
+                r[0].extend(loop.stats.periods)
+                r[1] += loop.stats.overruns
+                r[2] = f"{loop.priority_note}; {loop.others_note}"
+                r[3].append(share)
+                r[4].extend(watch.pauses)
         rospy.signal_shutdown("bench done")
-        return periods, loop.stats.overruns, loop.priority_note
+        return {
+            k: (np.array(v[0]), v[1], v[2], float(np.mean(v[3])), v[4]) for k, v in results.items()
+        }
     finally:
         for p in (hz, master):
             if p is not None:
@@ -221,14 +270,13 @@ def main():
     args = parser.parse_args()
     rows = render_section()
     baseline = pacing_baseline(10, args.priority)
-    periods, overruns, priority_note = loop_section(args.duration, args.priority)
+    variants = loop_section(args.duration, args.priority)
     load = os.getloadavg()
     lines = [
         "## Haptic rendering and loop (bench/bench_haptic.py)",
         "",
-        f"Provisional (shared machine, {os.cpu_count()} cores, load average "
-        f"{load[0]:.2f} / {load[1]:.2f} at the end), "
-        f"`--duration {args.duration:g} --priority {args.priority}`.",
+        f"Shared machine ({os.cpu_count()} cores), 1-min load average {load[0]:.2f} at the end "
+        f"(5-min {load[1]:.2f}); `--duration {args.duration:g} --priority {args.priority}`.",
         "",
         "One render step (proxy + viscosity, HapticScene.force) along 6000 device positions: free",
         "space, descent in the funnel, sliding on the prism; 5 interleaved rounds of the compiled",
@@ -245,21 +293,35 @@ def main():
             f"{a.mean():.0f} / {np.percentile(a, 99):.0f} | "
             f"{a.mean() / g.mean():.1f} |"
         )
-    rate = 1.0 / periods.mean()
     lines += [
         "",
-        f"Haptic loop, simulated Sigma.7 and the full scene, publishing /HapticDev/pose at 1 kHz "
-        f"and /HapticDev/force at 100 Hz to a `rostopic hz` subscriber, haptic thread at "
-        f"{priority_note}, {len(periods)} periods:",
+        "Haptic loop, simulated Sigma.7 and the full scene, publishing /HapticDev/pose at 1 kHz "
+        "and /HapticDev/force at 100 Hz to a `rostopic hz` subscriber; the two settings run in "
+        f"interleaved rounds ({args.duration:g} s in all), the empty loop (the same pacing, no "
+        "work, no other thread: what the VM itself allows) for 10 s before them.",
         "",
-        "| mean rate [Hz] | p50 [ms] | p99 [ms] | worst [ms] | periods > 2 ms | targets |",
-        "|---|---|---|---|---|---|",
-        f"| {rate:.1f} | {np.percentile(periods, 50) * 1e3:.3f} | "
-        f"{np.percentile(periods, 99) * 1e3:.3f} | {periods.max() * 1e3:.3f} | {overruns} | "
-        ">= 1000 Hz, p99 <= 1.5 ms, worst <= 5 ms |",
-        f"| empty loop, same pacing, 10 s: {1.0 / baseline.mean():.1f} | "
+        "| loop | mean rate [Hz] | p50 [ms] | p99 [ms] | worst [ms] | periods > 2 ms per minute "
+        "| CPU of the process [% of a core] | GC passes > 0.5 ms (worst) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    notes = []
+    for label, (periods, _overruns, note, share, pauses) in variants.items():
+        minutes = periods.sum() / 60.0
+        slow = [p for _, p in pauses if p > 0.0005]
+        worst_gc = f"{len(slow)} ({max(p for _, p in pauses) * 1e3:.2f} ms)" if pauses else "0"
+        lines.append(
+            f"| {label} | {1.0 / periods.mean():.1f} | {np.percentile(periods, 50) * 1e3:.3f} | "
+            f"{np.percentile(periods, 99) * 1e3:.3f} | {periods.max() * 1e3:.2f} | "
+            f"{(periods > 0.002).sum() / minutes:.0f} | {share * 100:.0f} | {worst_gc} |"
+        )
+        notes.append(f"{label}: {note}")
+    lines += [
+        f"| empty loop (VM floor) | {1.0 / baseline.mean():.1f} | "
         f"{np.percentile(baseline, 50) * 1e3:.3f} | {np.percentile(baseline, 99) * 1e3:.3f} | "
-        f"{baseline.max() * 1e3:.3f} | {(baseline > 0.002).sum()} | what the VM itself allows |",
+        f"{baseline.max() * 1e3:.2f} | {(baseline > 0.002).sum() / (baseline.sum() / 60):.0f} "
+        "| - | - |",
+        "",
+        "Targets: >= 1000 Hz, p99 <= 1.5 ms, worst <= 5 ms. Scheduling: " + "; ".join(notes) + ".",
         "",
     ]
     text = "\n".join(lines)

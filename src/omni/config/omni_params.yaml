@@ -3,8 +3,9 @@
 device: sim                # sim | forcedimension
 haptic_feedback: true      # prism and guide forces (viscosity is always on, as in the thesis)
 loop_rate: 1000.0          # Hz, haptic loop
-spin_time: 0.0003          # s, busy-wait before each deadline (the rest of the period sleeps)
+spin_time: 0.00005         # s, busy-wait before each deadline (the rest of the period sleeps; 1 us timer slack)
 realtime_priority: 10      # SCHED_FIFO priority of the haptic thread (0: normal; refused -> normal, logged)
+others_priority: 5         # SCHED_FIFO of omni_node's other threads, below the haptic one, so a GIL holder is not preempted (0: normal)
 pose_decimation: 1         # publish /HapticDev/pose every N haptic steps (1: 1 kHz)
 force_decimation: 10       # publish /HapticDev/force every N haptic steps
 state_rate: 20.0           # Hz, /HapticDev/state

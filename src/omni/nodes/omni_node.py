@@ -134,6 +134,7 @@ class OmniNode:
             cfg.spin_time,
             on_step=self._on_step,
             priority=cfg.realtime_priority,
+            others_priority=cfg.others_priority,
         )
         self.loop.start()  # before the timers, which watch it
         self._wire()
@@ -253,7 +254,12 @@ class OmniNode:
         self.tf.sendTransform(cv.static_transform(stamp, BASE, HANDLE, tuple(s.position), q))
 
     def _log_priority(self, _event):
-        rospy.loginfo("omni: haptic thread at %s", self.loop.priority_note)
+        rospy.loginfo(
+            "omni: haptic thread at %s; %s; %s",
+            self.loop.priority_note,
+            self.loop.others_note,
+            self.scene.renderer.fast_note,
+        )
 
     def shutdown(self):
         self.loop.stop()

@@ -22,8 +22,9 @@ class OmniConfig:
     device: str = "sim"
     haptic_feedback: bool = True
     loop_rate: float = 1000.0  # Hz
-    spin_time: float = 0.0003  # s busy-waited before each deadline
+    spin_time: float = 0.00005  # s busy-waited before each deadline
     realtime_priority: int = 10  # SCHED_FIFO priority of the haptic thread, 0: normal
+    others_priority: int = 5  # SCHED_FIFO of the node's other threads (GIL holders), 0: normal
     pose_decimation: int = 1  # /HapticDev/pose every N haptic steps
     force_decimation: int = 10  # /HapticDev/force every N haptic steps
     state_rate: float = 20.0  # Hz, /HapticDev/state
@@ -71,6 +72,12 @@ class OmniConfig:
         need("loop_rate", 100.0 <= self.loop_rate <= 5000.0, "[100, 5000] Hz")
         need("spin_time", 0.0 <= self.spin_time <= 0.002, "[0, 0.002] s")
         need("realtime_priority", 0 <= int(self.realtime_priority) <= 99, "an integer in [0, 99]")
+        others = int(self.others_priority)
+        need(
+            "others_priority",
+            others == 0 or 0 < others < int(self.realtime_priority),
+            f"0 or an integer in [1, realtime_priority - 1 = {int(self.realtime_priority) - 1}]",
+        )
         for name in ("pose_decimation", "force_decimation"):
             need(name, int(getattr(self, name)) >= 1, "an integer >= 1")
         for name in ("state_rate", "marker_rate"):

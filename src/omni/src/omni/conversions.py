@@ -5,6 +5,8 @@ Frames: poses, forces and the proxy are in ``sigma7_base``; rviz markers are in
 x, its own inverse), so a marker point is ``T_CHAI3D_HAPTIC @ p_sigma7``.
 """
 
+import math
+
 import numpy as np
 from geometry_msgs.msg import Point, TransformStamped
 from std_msgs.msg import ColorRGBA
@@ -16,12 +18,13 @@ Q_CHAI3D_HAPTIC = (1.0, 0.0, 0.0, 0.0)
 
 
 def rotation_to_quaternion(R):
-    """Quaternion (x, y, z, w) of a rotation matrix (3, 3)."""
-    R = np.asarray(R, dtype=float)
-    w = np.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2])) / 2.0
-    x = np.copysign(np.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])) / 2.0, R[2, 1] - R[1, 2])
-    y = np.copysign(np.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])) / 2.0, R[0, 2] - R[2, 0])
-    z = np.copysign(np.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])) / 2.0, R[1, 0] - R[0, 1])
+    """Quaternion (x, y, z, w) of a rotation matrix (3, 3). On Python floats: it runs in the
+    1 kHz loop, where nine numpy scalar operations cost more than the publish (issue 13)."""
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = np.asarray(R, dtype=float).tolist()
+    w = math.sqrt(max(0.0, 1.0 + r00 + r11 + r22)) / 2.0
+    x = math.copysign(math.sqrt(max(0.0, 1.0 + r00 - r11 - r22)) / 2.0, r21 - r12)
+    y = math.copysign(math.sqrt(max(0.0, 1.0 - r00 + r11 - r22)) / 2.0, r02 - r20)
+    z = math.copysign(math.sqrt(max(0.0, 1.0 - r00 - r11 + r22)) / 2.0, r10 - r01)
     return x, y, z, w
 
 
@@ -40,7 +43,7 @@ def fill_pose(msg, stamp, position, rotation):
     """Write a PoseStamped in place (pre-built message, no allocation of a new one)."""
     msg.header.stamp = stamp
     p, q = msg.pose.position, msg.pose.orientation
-    p.x, p.y, p.z = (float(v) for v in position)
+    p.x, p.y, p.z = np.asarray(position, dtype=float).tolist()
     q.x, q.y, q.z, q.w = rotation_to_quaternion(rotation)
 
 

@@ -13,9 +13,19 @@ of its period while rospy's threads serialise and send messages, and freezes the
 that exist at start-up out of the garbage collector's reach. With ``priority`` > 0 the
 thread asks Linux for SCHED_FIFO at that priority (needs root or an rtprio limit); when refused
 it runs at normal priority and ``priority_note`` says why.
+
+Worst periods (issue 13, measured by bench/bench_haptic.py): on a loaded machine the haptic
+thread mostly waits for the GIL, held by one of the process's other threads (rospy's sender,
+receiver and timer threads) that the kernel has preempted for another process: a
+priority inversion of several milliseconds. ``others_priority`` > 0 puts every other thread
+of the process (and those they start later, which inherit it) at SCHED_FIFO of that lower
+priority, so a GIL holder is never preempted by ordinary processes and hands the GIL back
+within ``switch_interval``. The thread's timer slack is set to 1 us so that a sleep ends when
+asked, which lets ``spin`` (the busy-wait, pure CPU) stay short.
 """
 
 import contextlib
+import ctypes
 import gc
 import os
 import sys
@@ -66,6 +76,17 @@ class LoopStatistics:
         }
 
 
+def realtime_threads(priority):
+    """Every thread of this process to SCHED_FIFO ``priority``; returns a note for the log."""
+    tids = [int(t) for t in os.listdir("/proc/self/task")]
+    try:
+        for tid in tids:
+            os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority))
+    except (OSError, AttributeError) as exc:
+        return f"other threads at normal priority (SCHED_FIFO {priority} refused: {exc})"
+    return f"{len(tids)} other threads at SCHED_FIFO priority {priority}"
+
+
 class HapticSample:
     """What one step produced (sigma7_base, SI): read by the publishers."""
 
@@ -84,6 +105,7 @@ class HapticLoop:
         on_step=None,
         switch_interval=0.0002,
         priority=0,
+        others_priority=0,
     ):
         if not 100.0 <= rate <= 5000.0:
             raise ValueError(f"haptic rate = {rate}: allowed range [100, 5000] Hz")
@@ -94,7 +116,14 @@ class HapticLoop:
         self.on_step = on_step
         self.switch_interval = float(switch_interval)
         self.priority = int(priority)
+        self.others_priority = int(others_priority)
+        if self.others_priority and not 0 < self.others_priority < self.priority:
+            raise ValueError(
+                f"others_priority = {others_priority}: allowed 0 (off) or 1..{self.priority - 1} "
+                "(below the haptic thread's priority)"
+            )
         self.priority_note = "normal priority"
+        self.others_note = "other threads at normal priority"
         self.stats = LoopStatistics(self.period)
         self.error = None
         self.sample = None
@@ -107,6 +136,8 @@ class HapticLoop:
         # so the collector's full passes no longer scan them inside a haptic period.
         gc.collect()
         gc.freeze()
+        if self.others_priority > 0:
+            self.others_note = realtime_threads(self.others_priority)
         self._thread.start()
 
     def stop(self, timeout=1.0):
@@ -140,6 +171,8 @@ class HapticLoop:
         return s
 
     def _raise_priority(self):
+        with contextlib.suppress(OSError, AttributeError):  # timer slack 1 us (PR_SET_TIMERSLACK)
+            ctypes.CDLL(None, use_errno=True).prctl(29, 1000, 0, 0, 0)
         if self.priority <= 0:
             return
         try:

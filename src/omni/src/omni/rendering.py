@@ -13,6 +13,7 @@ import itertools
 
 import numpy as np
 
+from kuka import accel
 from omni.device import clamp_norm
 from omni.fast_render import FastProxy
 
@@ -66,6 +67,8 @@ class ProxyRenderer:
         self.enabled = True
         # issue 13: the compiled step (None: this module's numpy code, the fallback)
         self.fast = FastProxy.from_collider(collider)
+        kind = "compiled" if self.fast is not None else "numpy fallback"
+        self.fast_note = f"proxy step: {kind} ({accel.status()})"
 
     def reset(self, position):
         """Put the proxy at ``position`` (3,) [m] (free space assumed) and clear the contacts."""

@@ -1,0 +1,59 @@
+"""The haptic loop's scheduling settings (issue 13): validated, applied, reported."""
+
+import contextlib
+import os
+import threading
+import time
+from pathlib import Path
+
+import pytest
+from conftest import Scene
+
+from omni.config import ConfigError, OmniConfig
+from omni.controller import HapticController
+from omni.device import SIGMA7
+from omni.haptic_loop import HapticLoop
+from omni.sim_device import SimulatedSigma7
+
+PACKAGE = Path(__file__).resolve().parents[2]
+
+
+def loop(**kwargs):
+    device = SimulatedSigma7()
+    device.open()
+    return HapticLoop(device, HapticController(Scene().scene, SIGMA7), 1000.0, **kwargs)
+
+
+@pytest.mark.parametrize("others", [10, 12, -1])
+def test_other_threads_must_stay_below_the_haptic_thread(others):
+    with pytest.raises(ValueError, match="others_priority"):
+        loop(priority=10, others_priority=others)
+    with pytest.raises(ConfigError, match="others_priority"):
+        OmniConfig.from_dict({"realtime_priority": 10, "others_priority": others}, PACKAGE)
+
+
+def test_other_threads_without_a_realtime_haptic_thread_are_refused():
+    with pytest.raises(ConfigError, match="others_priority"):
+        OmniConfig.from_dict({"realtime_priority": 0, "others_priority": 5}, PACKAGE)
+
+
+def test_other_threads_are_raised_or_the_refusal_is_reported():
+    idle = threading.Event()
+    other = threading.Thread(target=idle.wait, daemon=True)
+    other.start()
+    haptic = loop(priority=10, others_priority=5)
+    haptic.start()
+    try:
+        time.sleep(0.05)
+        note = haptic.others_note
+        assert "SCHED_FIFO priority 5" in note or "refused" in note
+        if "refused" not in note:
+            assert os.sched_getscheduler(other.native_id) == os.SCHED_FIFO
+            assert os.sched_getparam(other.native_id).sched_priority == 5
+    finally:
+        haptic.stop()
+        idle.set()
+        for tid in os.listdir("/proc/self/task"):  # leave the test process as it was
+            with contextlib.suppress(OSError):
+                os.sched_setscheduler(int(tid), os.SCHED_OTHER, os.sched_param(0))
+    assert haptic.stats.steps > 0
