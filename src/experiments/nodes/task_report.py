@@ -5,6 +5,9 @@ Subscribes /kuka/ws_center, /kuka/state (measured tool tip), /kuka/workspace_sta
 /HapticDev/state, /sim_operator/phase, and, for the end-to-end latency, /kuka/command
 (header.stamp = the haptic sample's stamp) and /sim_iiwa/command (header.stamp = arrival at
 the simulated server), matched by their joint values as the protocol rounds them (1e-4 rad).
+The three 1 kHz streams (/kuka/workspace_status and the two command echoes) are taken as
+rospy.AnyMsg and only the fields used are unpacked (experiments.raw_messages): no message
+object per sample (bench/bench_ros_streams.py measures the difference).
 Prints the report when the operator is DONE and exits 0; exits 1 on ~timeout.
 
 Params: ~kuka_config, ~sim_world, ~markers_config, ~cad_config (the camera package's ground
@@ -18,12 +21,12 @@ import numpy as np
 import rospkg
 import rospy
 from geometry_msgs.msg import PoseStamped
-from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
 from camera.chain import CadConfig
 from camera.markers import MarkerConfig
 from camera.sim_world import SimWorld
+from experiments import raw_messages
 from experiments.task_report import TaskReport
 from kuka.config import CONFIG_FILE, load_config
 from kuka.robot_model import load_robot_model
@@ -62,11 +65,12 @@ class TaskReportNode:
         self.phase = "WAITING"
         rospy.Subscriber("/kuka/ws_center", PoseStamped, self._on_centre, queue_size=1)
         rospy.Subscriber("/kuka/state", KukaState, self._on_kuka, queue_size=10)
-        rospy.Subscriber("/kuka/workspace_status", WorkspaceStatus, self._on_status, queue_size=100)
+        raw = rospy.AnyMsg  # the 1 kHz streams: bytes, unpacked in the callbacks
+        rospy.Subscriber("/kuka/workspace_status", raw, self._on_status, queue_size=100)
         rospy.Subscriber("/HapticDev/state", HapticState, self._on_haptic, queue_size=10)
         rospy.Subscriber("/sim_operator/phase", String, self._on_phase, queue_size=10)
-        rospy.Subscriber("/kuka/command", JointState, self._on_sent, queue_size=1000)
-        rospy.Subscriber("/sim_iiwa/command", JointState, self._on_arrived, queue_size=1000)
+        rospy.Subscriber("/kuka/command", raw, self._on_sent, queue_size=1000)
+        rospy.Subscriber("/sim_iiwa/command", raw, self._on_arrived, queue_size=1000)
 
     def _on_centre(self, msg):
         p = msg.pose.position
@@ -77,9 +81,20 @@ class TaskReportNode:
             p = msg.tool_pose.position
             self.report.add_tool([p.x, p.y, p.z], self.phase)
 
+    @staticmethod
+    def _unpack(msg, expected, unpack):
+        """The fields of an AnyMsg of type ``expected``, or None (logged) for another type."""
+        kind = msg._connection_header.get("type")
+        if kind != expected:
+            rospy.logerr_throttle(10.0, "task_report: %s where %s was expected", kind, expected)
+            return None
+        return unpack(msg._buff)
+
     def _on_status(self, msg):
         if self.phase not in ("WAITING", "PRESS_BUTTON"):
-            self.report.add_target(msg.rules_applied, msg.error)
+            fields = self._unpack(msg, WorkspaceStatus._type, raw_messages.status)
+            if fields is not None:
+                self.report.add_target(*fields)
 
     def _on_haptic(self, msg):
         if msg.state == HapticState.MAIN_LOOP:
@@ -89,10 +104,14 @@ class TaskReportNode:
         self.phase = msg.data
 
     def _on_sent(self, msg):
-        self.report.add_sent(msg.position, msg.header.stamp.to_sec())
+        fields = self._unpack(msg, "sensor_msgs/JointState", raw_messages.joint_state)
+        if fields is not None:
+            self.report.add_sent(fields[1], fields[0])
 
     def _on_arrived(self, msg):
-        self.report.add_arrived(msg.position, msg.header.stamp.to_sec())
+        fields = self._unpack(msg, "sensor_msgs/JointState", raw_messages.joint_state)
+        if fields is not None:
+            self.report.add_arrived(fields[1], fields[0])
 
     def run(self):
         deadline = rospy.Time.now() + rospy.Duration(self.timeout)
