@@ -11,10 +11,13 @@ The demo's own report (build/demo/report.txt) is appended, latency line included
 The machine's 1-min load average is printed with the figures (a shared machine: other work
 competes for the same cores and makes the demo slower, not cheaper).
 
-    scripts/env.sh python bench/bench_cpu_budget.py [--rgb-rate 15 --depth-rate 10] [ARGS...]
+    scripts/env.sh python bench/bench_cpu_budget.py [--rgb-rate 15 --depth-rate 10]
+        [--configs SHSC,SHNC,SCNH,NCNH] [ARGS...]
 
-Extra ARGS go to full_system.launch (e.g. haptic_feedback:=false camera_calibration:=false).
-Writes docs/bench/cpu_budget.md (--out). Target: <= 60 % of the two cores.
+Each of the thesis's four configurations is one demo run (a few minutes in all); the table
+gives its CPU share and the report's end-to-end latency (issue 13 items 1, 2 and 6). Extra
+ARGS go to full_system.launch. Writes docs/bench/cpu_budget.md (--out).
+Target: <= 60 % of the two cores.
 """
 
 import argparse
@@ -109,56 +112,127 @@ def run(demo_args, period=0.25):
     return wall, per_node, (busy1 - busy0) / max(total1 - total0, 1), proc.returncode
 
 
+#: The thesis's four test configurations (chapter 7): camera calibration and haptic feedback.
+CONFIGS = {
+    "SHSC": ["haptic_feedback:=true", "camera_calibration:=true"],
+    "SHNC": ["haptic_feedback:=true", "camera_calibration:=false"],
+    "SCNH": ["haptic_feedback:=false", "camera_calibration:=true"],
+    "NCNH": ["haptic_feedback:=false", "camera_calibration:=false"],
+}
+SHELLS = {"demo.sh", "bash", "sleep", "roslaunch", "rosmaster", "rosout", "python", "rosrun"}
+
+
+def report_value(text, prefix):
+    """The value after ':' of the report line starting with ``prefix`` ('-' if absent)."""
+    for line in text.splitlines():
+        if line.startswith(prefix):
+            return line.split(":", 1)[1].strip()
+    return "-"
+
+
+def measure(name, demo_args):
+    """One demo run: a dict of its figures."""
+    report = ROOT / "build" / "demo" / "report.txt"
+    report.unlink(missing_ok=True)
+    load_before = os.getloadavg()[0]
+    wall, per_node, machine, status = run(demo_args)
+    text = report.read_text() if report.exists() else ""
+    return {
+        "name": name,
+        "args": demo_args,
+        "wall": wall,
+        "per_node": per_node,
+        "machine": machine,
+        "status": status,
+        "load": (load_before, os.getloadavg()[0]),
+        "share": sum(per_node.values()) / (wall * os.cpu_count()),
+        "latency": report_value(text, "end-to-end latency"),
+        "loop_rate": report_value(text, "haptic loop rate"),
+        "report": text.rstrip(),
+    }
+
+
+def section(runs, cores):
+    first = runs[0]
+    lines = [
+        "## CPU budget and latency of the demo (bench/bench_cpu_budget.py)",
+        "",
+        "`scripts/demo.sh` (full_system.launch in simulation, simulated operator, its own master) "
+        f"in each configuration, {cores} cores; CPU seconds per process from /proc (utime + "
+        "stime, sampled every 0.25 s, each process's last sample), attributed to its ROS node. "
+        "Share = all CPU seconds / (wall seconds x cores) from start to the report. Latency: "
+        "the report's own figure (haptic stamp -> arrival of the joint command at the simulated "
+        "server, commands matched by their joints, see experiments/task_report.py).",
+        "",
+        "| configuration | launch arguments | wall [s] | system share [%] | latency p50 / p99 "
+        "| haptic loop | load avg before / after | machine busy [%] | exit |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in runs:
+        lines.append(
+            f"| {r['name']} | `{' '.join(r['args'])}` | {r['wall']:.1f} | "
+            f"{r['share'] * 100:.1f} | {r['latency']} | {r['loop_rate']} | "
+            f"{r['load'][0]:.2f} / {r['load'][1]:.2f} | {r['machine'] * 100:.0f} | {r['status']} |"
+        )
+    names = sorted(
+        {n for r in runs for n, v in r["per_node"].items() if v >= 0.05},
+        key=lambda n: -first["per_node"].get(n, 0.0),
+    )
+    lines += [
+        "",
+        "CPU seconds per node (share of the cores in %):",
+        "",
+        "| node | " + " | ".join(r["name"] for r in runs) + " |",
+        "|---|" + "---|" * len(runs),
+    ]
+    for n in names:
+        tag = " (launch machinery)" if n in SHELLS else ""
+        cells = []
+        for r in runs:
+            seconds = r["per_node"].get(n, 0.0)
+            cells.append(f"{seconds:.1f} ({seconds / (r['wall'] * cores) * 100:.1f})")
+        lines.append(f"| {n}{tag} | " + " | ".join(cells) + " |")
+    totals = [f"**{sum(r['per_node'].values()):.1f} ({r['share'] * 100:.1f})**" for r in runs]
+    lines.append("| **whole system** | " + " | ".join(totals) + " |")
+    met = all(r["share"] <= TARGET_SHARE for r in runs)
+    lines += [
+        "",
+        f"Target: the whole demo <= {TARGET_SHARE * 100:.0f} % of the cores "
+        f"(issue 13, camera at the thesis's 15 / 10 Hz): {'met' if met else 'NOT met'}; "
+        "latency p50 <= 2 ms, p99 <= 10 ms on a quiet machine.",
+        "",
+        f"The report of the {first['name']} run:",
+        "",
+        "```",
+        first["report"] or "(no report)",
+        "```",
+        "",
+    ]
+    return "\n".join(lines)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rgb-rate", type=float, default=15.0, help="camera RGB rate [Hz]")
     parser.add_argument("--depth-rate", type=float, default=10.0, help="camera depth rate [Hz]")
+    parser.add_argument(
+        "--configs", default="SHSC,SHNC,SCNH,NCNH", help=f"comma-separated, of {list(CONFIGS)}"
+    )
     parser.add_argument("--out", type=Path, default=OUT)
     parser.add_argument("launch_args", nargs="*", help="more full_system.launch arguments")
     args = parser.parse_args()
-    demo_args = [
-        f"camera_rgb_rate:={args.rgb_rate:g}",
-        f"camera_depth_rate:={args.depth_rate:g}",
-        *args.launch_args,
-    ]
-    load_before = os.getloadavg()[0]
-    wall, per_node, machine, status = run(demo_args)
-    load_after = os.getloadavg()[0]
-    cores = os.cpu_count()
-    shells = {"demo.sh", "bash", "sleep", "roslaunch", "rosmaster", "rosout", "python"}
-    total = sum(per_node.values())
-    share = total / (wall * cores)
-    lines = [
-        "## CPU budget of the demo (bench/bench_cpu_budget.py)",
-        "",
-        f"`scripts/demo.sh {' '.join(demo_args)}`: {wall:.1f} s from start to the report, "
-        f"{cores} cores; 1-min load average {load_before:.2f} before, {load_after:.2f} after "
-        f"(the whole machine was {machine * 100:.0f} % busy meanwhile, this demo included).",
-        "",
-        "| node | CPU [s] | share of the cores [%] |",
-        "|---|---|---|",
-    ]
-    for name, seconds in sorted(per_node.items(), key=lambda kv: -kv[1]):
-        if seconds < 0.05:
-            continue
-        tag = " (launch machinery)" if name in shells else ""
-        lines.append(f"| {name}{tag} | {seconds:.1f} | {seconds / (wall * cores) * 100:.1f} |")
-    verdict = "met" if share <= TARGET_SHARE else "NOT met"
-    lines += [
-        f"| **whole system** | **{total:.1f}** | **{share * 100:.1f}** |",
-        "",
-        f"Target: the whole demo <= {TARGET_SHARE * 100:.0f} % of the cores: {verdict}. "
-        f"Demo exit status {status}.",
-        "",
-    ]
-    report = ROOT / "build" / "demo" / "report.txt"
-    if report.exists():
-        lines += ["The demo's report:", "", "```", report.read_text().rstrip(), "```", ""]
-    text = "\n".join(lines)
+    rates = [f"camera_rgb_rate:={args.rgb_rate:g}", f"camera_depth_rate:={args.depth_rate:g}"]
+    runs = []
+    for name in args.configs.split(","):
+        if name not in CONFIGS:
+            parser.error(f"--configs: {name!r} is not one of {list(CONFIGS)}")
+        runs.append(measure(name, [*rates, *CONFIGS[name], *args.launch_args]))
+        print(f"{name}: share {runs[-1]['share'] * 100:.1f} %, latency {runs[-1]['latency']}")
+    text = section(runs, os.cpu_count())
     print(text)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(text)
-    return 0 if status == 0 else 1
+    return 0 if all(r["status"] == 0 for r in runs) else 1
 
 
 if __name__ == "__main__":

@@ -39,7 +39,8 @@ OMNI_NODE = ROOT / "src" / "omni" / "nodes" / "omni_node.py"
 FULL_SYSTEM = ROOT / "launch" / "full_system.launch"
 HAPTIC_HZ = 1000.0
 RADIUS, CIRCLE_HZ = 0.003, 0.2  # fake handle motion [m], [Hz]
-TARGET_P50, TARGET_P99 = 2.0, 5.0  # [ms]
+TARGET_P50, TARGET_P99 = 2.0, 5.0  # [ms], the robot side
+TARGET_FULL_P50, TARGET_FULL_P99 = 2.0, 10.0  # [ms], the whole system (issue 13 item 2)
 
 
 def free_port():
@@ -252,10 +253,11 @@ def report(args, rec, rows, unmatched, samples):
         p50, p99, mx = stats(rows[:, i])
         lines.append(f"| {name} | {p50:.2f} | {p99:.2f} | {mx:.2f} |")
     p50, p99, _ = stats(rows[:, 0])
-    verdict = "met" if p50 <= TARGET_P50 and p99 <= TARGET_P99 else "NOT met"
+    t50, t99 = (TARGET_FULL_P50, TARGET_FULL_P99) if args.with_omni else (TARGET_P50, TARGET_P99)
+    verdict = "met" if p50 <= t50 and p99 <= t99 else "NOT met"
     lines += [
         "",
-        f"Targets p50 <= {TARGET_P50} ms, p99 <= {TARGET_P99} ms: {verdict}.",
+        f"Targets p50 <= {t50} ms, p99 <= {t99} ms: {verdict}.",
         "",
         "End to end uses only header stamps (the haptic stamp and the server's arrival wall "
         "time, one clock), so it does not depend on this recorder. The components use this "

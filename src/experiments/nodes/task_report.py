@@ -98,7 +98,9 @@ class TaskReportNode:
 
     def _on_haptic(self, msg):
         if msg.state == HapticState.MAIN_LOOP:
-            self.report.loop_rates.append(msg.loop_rate)
+            self.report.add_haptic(
+                msg.header.stamp.to_sec(), msg.loop_rate, msg.overruns, msg.period_max
+            )
 
     def _on_phase(self, msg):
         self.phase = msg.data

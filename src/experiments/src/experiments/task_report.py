@@ -25,6 +25,10 @@ class TaskReport:
     constrained: int = 0  # targets moved by rules 1-3
     targets: int = 0
     loop_rates: list = field(default_factory=list)
+    # haptic loop during MAIN_LOOP (issue 13 item 7): first and last (stamp [s], overruns),
+    # overruns = cumulative periods > 2 ms from /HapticDev/state; worst period [s]
+    _overruns: list = field(default_factory=list, repr=False)
+    worst_period: float = None
     latencies: list = field(default_factory=list)  # [s]
     _sent: deque = field(default_factory=deque, repr=False)  # (joints key, haptic stamp)
     _arrived: deque = field(default_factory=deque, repr=False)  # (joints key, arrival)
@@ -38,6 +42,16 @@ class TaskReport:
             self.outside += 1
         if phase == "DRILL" and (self.deepest is None or p[2] < self.deepest[2]):
             self.deepest = p
+
+    def add_haptic(self, stamp, loop_rate, overruns, period_max):
+        """A /HapticDev/state in MAIN_LOOP: rate [Hz], cumulative overruns, worst period [s]."""
+        self.loop_rates.append(loop_rate)
+        if len(self._overruns) < 2:
+            self._overruns.append((stamp, overruns))
+        else:
+            self._overruns[1] = (stamp, overruns)
+        if self.worst_period is None or period_max > self.worst_period:
+            self.worst_period = float(period_max)
 
     def add_target(self, rules_applied, error):
         self.targets += 1
@@ -90,7 +104,13 @@ class TaskReport:
             "loop_rate": float(np.mean(self.loop_rates)) if self.loop_rates else None,
             "latency_p50": None,
             "latency_p99": None,
+            "latency_samples": len(self.latencies),
+            "overruns_per_minute": None,
+            "worst_period": self.worst_period,
         }
+        if len(self._overruns) == 2 and self._overruns[1][0] > self._overruns[0][0]:
+            (t0, n0), (t1, n1) = self._overruns
+            f["overruns_per_minute"] = (n1 - n0) / ((t1 - t0) / 60.0)
         if self.calibrated is not None:
             f["calibration_error"] = float(np.linalg.norm(self.calibrated - self.truth))
         if self.deepest is not None:
@@ -112,6 +132,17 @@ class TaskReport:
             return "not measured" if v is None else f"{v * 1e3:.2f} ms"
 
         rate = "not measured" if f["loop_rate"] is None else f"{f['loop_rate']:.0f} Hz"
+        if f["overruns_per_minute"] is not None:
+            rate += (
+                f" (periods > 2 ms: {f['overruns_per_minute']:.1f} per minute, worst "
+                f"{f['worst_period'] * 1e3:.1f} ms)"
+            )
+        latency = f"{ms(f['latency_p50'])} / {ms(f['latency_p99'])}"
+        if f["latency_samples"]:
+            latency += (
+                f" ({f['latency_samples']} commands, haptic stamp to arrival at the simulated "
+                "server)"
+            )
         return "\n".join(
             [
                 "== drilling task report",
@@ -123,7 +154,6 @@ class TaskReport:
                 f"{self.forbidden} targets refused; {self.constrained} of {self.targets} "
                 f"targets constrained)",
                 f"haptic loop rate                                  : {rate}",
-                f"end-to-end latency p50 / p99                      : "
-                f"{ms(f['latency_p50'])} / {ms(f['latency_p99'])}",
+                f"end-to-end latency p50 / p99                      : {latency}",
             ]
         )

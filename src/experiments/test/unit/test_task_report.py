@@ -65,3 +65,23 @@ def test_a_send_whose_arrival_was_missed_is_skipped():
     r.add_sent(np.ones(7), 0.5)
     r.add_arrived(np.ones(7), 0.502)
     np.testing.assert_allclose(r.latencies, [0.002], atol=1e-12)
+
+
+def test_haptic_overruns_per_minute_and_worst_period_are_reported():
+    r = TaskReport(np.zeros(3), 0.008, lambda p: True)
+    assert "per minute" not in r.text()
+    r.add_haptic(100.0, 998.0, 5, 0.0015)
+    r.add_haptic(110.0, 999.0, 6, 0.0042)
+    r.add_haptic(130.0, 997.0, 8, 0.0021)  # 3 more periods > 2 ms in 30 s
+    f = r.figures()
+    assert f["overruns_per_minute"] == pytest.approx(6.0)
+    assert f["worst_period"] == pytest.approx(0.0042)
+    assert "6.0 per minute, worst 4.2 ms" in r.text()
+    assert f["loop_rate"] == pytest.approx(998.0)
+
+
+def test_latency_line_says_what_it_measured():
+    r = TaskReport(np.zeros(3), 0.008, lambda p: True)
+    r.add_sent([0.1] * 7, 10.000)
+    r.add_arrived([0.1] * 7, 10.002)
+    assert "(1 commands, haptic stamp to arrival at the simulated server)" in r.text()
