@@ -259,7 +259,11 @@ def loop_section(duration, priority, rounds=2):
         for p in (hz, master):
             if p is not None:
                 p.terminate()
-                p.wait(5)
+                try:
+                    p.wait(10)
+                except subprocess.TimeoutExpired:  # a loaded machine: do not leave it behind
+                    p.kill()
+                    p.wait(5)
 
 
 def main():

@@ -166,7 +166,11 @@ def main():
             print(label, sent, got, flush=True)
     finally:
         master.terminate()
-        master.wait(5)
+        try:
+            master.wait(10)
+        except subprocess.TimeoutExpired:  # a loaded machine: do not leave it behind
+            master.kill()
+            master.wait(5)
     load = os.getloadavg()
     lines = [
         "## What a 1 kHz rospy stream costs (bench/bench_ros_streams.py)",
