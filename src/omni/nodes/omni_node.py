@@ -188,13 +188,27 @@ class OmniNode:
 
     # --- haptic thread: cheap, pre-built messages only ---
     def _on_step(self, sample):
+        # Nothing is allocated per step but the floats: each message keeps its own stamp
+        # object, set in place (rospy serialises in publish(), so reuse is safe), and a step
+        # that publishes nothing returns at once.
         self.step_count += 1
-        stamp = rospy.Time.from_sec(sample.stamp)
+        pose_due = self.step_count % self.cfg.pose_decimation == 0
+        force_due = self.step_count % self.cfg.force_decimation == 0
+        if not (pose_due or force_due):
+            return
+        secs = int(sample.stamp)
+        nsecs = int(round((sample.stamp - secs) * 1e9))
+        if nsecs >= 1_000_000_000:
+            secs, nsecs = secs + 1, nsecs - 1_000_000_000
         try:
-            if self.step_count % self.cfg.pose_decimation == 0:
+            if pose_due:
+                stamp = self.pose_msg.header.stamp
+                stamp.secs, stamp.nsecs = secs, nsecs
                 cv.fill_pose(self.pose_msg, stamp, sample.position, sample.rotation)
                 self.pub_pose.publish(self.pose_msg)
-            if self.step_count % self.cfg.force_decimation == 0:
+            if force_due:
+                stamp = self.wrench_msg.header.stamp
+                stamp.secs, stamp.nsecs = secs, nsecs
                 cv.fill_wrench(self.wrench_msg, stamp, sample.force)
                 self.pub_force.publish(self.wrench_msg)
         except rospy.ROSException:  # topics closed while the node shuts down
