@@ -102,3 +102,10 @@ if ((BUILD)); then
     >"$ROOT/build.log" 2>&1 || { tail -n 40 "$ROOT/build.log" >&2; fail "catkin_make (full log: build.log)"; }
   say "built: source devel/setup.bash (or scripts/env.sh) to use it"
 fi
+
+# --- Compiled fast paths (issue 13): fill numba's cache once, so no node compiles at start ---
+if ((BUILD)); then
+  "$ROOT/scripts/env.sh" python -c 'import kuka.fast_ik as k, omni.fast_render as r
+print("[setup]", k.warm_up()); print("[setup]", r.warm_up())' ||
+    say "numba kernels not compiled: the pure-Python fallbacks will run"
+fi

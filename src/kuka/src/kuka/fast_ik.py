@@ -256,13 +256,14 @@ class FastChain:
 
     def fkine(self, q):
         """Tool pose (4, 4) for joints q (n,) [rad]."""
-        q = np.asarray(q, dtype=float)
+        q = np.ascontiguousarray(q, dtype=float)  # one array layout: one compiled version
         return _fkine(self.F, self.axes, self.points, self.revolute, q, False, self._J)
 
     def jacob0(self, q):
         """Geometric Jacobian (6, n) at the tool tip in the base frame."""
         J = np.zeros((6, self.n_joints))
-        _fkine(self.F, self.axes, self.points, self.revolute, np.asarray(q, float), True, J)
+        q = np.ascontiguousarray(q, dtype=float)
+        _fkine(self.F, self.axes, self.points, self.revolute, q, True, J)
         return J
 
     def ikine(self, T_target, q_start, w, limits, max_iterations):
@@ -272,9 +273,24 @@ class FastChain:
             self.axes,
             self.points,
             self.revolute,
-            np.asarray(limits, dtype=float),
+            np.ascontiguousarray(limits, dtype=float),
             np.ascontiguousarray(T_target, dtype=float),
-            np.asarray(q_start, dtype=float),
-            np.asarray(w, dtype=float),
+            np.ascontiguousarray(q_start, dtype=float),
+            np.ascontiguousarray(w, dtype=float),
             int(max_iterations),
         )
+
+
+def warm_up():
+    """Compile the kernels into numba's on-disk cache (scripts/setup.sh runs this once), so
+    that no node compiles at start-up; returns a sentence for the log."""
+    from kuka.kinematics import Kinematics
+    from kuka.robot_model import load_robot_model
+
+    k = Kinematics(load_robot_model("LBR7R800"), 0.2)
+    if k.fast is None:
+        return f"kuka.fast_ik: not compiled ({accel.status()})"
+    q = np.full(7, 0.3)
+    k.ikine(k.fkine(q), q + 0.01)
+    k.fast.jacob0(q)
+    return f"kuka.fast_ik: compiled ({accel.status()})"

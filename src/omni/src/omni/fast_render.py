@@ -244,7 +244,22 @@ class FastProxy:
     def step(self, proxy, device, epsilon, max_iterations):
         """(proxy (3,), contacts list of triangle indices) after one proxy step."""
         p, contacts, count = _render(
-            proxy, device, epsilon, max_iterations, self.grid, self.cell_start, self.cell_tris,
+            np.ascontiguousarray(proxy, dtype=float), np.ascontiguousarray(device, dtype=float),
+            float(epsilon), int(max_iterations), self.grid, self.cell_start, self.cell_tris,
             self.geometry,
         )  # fmt: skip
         return p, contacts[:count].tolist()
+
+
+def warm_up():
+    """Compile the step into numba's on-disk cache (scripts/setup.sh runs this once) on a
+    small closed mesh, so that omni_node does not compile at start-up; returns a sentence."""
+    from omni.collider import TriangleCollider
+    from omni.mesh_generator import prism_with_hole
+
+    prism = prism_with_hole((0.04, 0.04, 0.02), 0.005, 0.01, segments=8)
+    fast = FastProxy.from_collider(TriangleCollider(prism.triangles, np.zeros(len(prism.faces))))
+    if fast is None:
+        return f"omni.fast_render: not compiled ({accel.status()})"
+    fast.step(np.array([0.015, 0.0, 0.03]), np.array([0.015, 0.0, 0.0]), 1e-5, 4)
+    return f"omni.fast_render: compiled ({accel.status()})"
