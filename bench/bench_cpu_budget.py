@@ -226,7 +226,14 @@ def main():
     for name in args.configs.split(","):
         if name not in CONFIGS:
             parser.error(f"--configs: {name!r} is not one of {list(CONFIGS)}")
-        runs.append(measure(name, [*rates, *CONFIGS[name], *args.launch_args]))
+        run_args = [*rates, *CONFIGS[name], *args.launch_args]
+        runs.append(measure(name, run_args))
+        if runs[-1]["status"] != 0 and not runs[-1]["report"]:
+            # demo.sh starts task_report 3 s after roslaunch: on a loaded machine the master
+            # may not be up yet (task_report cannot connect). One retry, said in the table.
+            print(f"{name}: no report (exit {runs[-1]['status']}), retrying once")
+            runs[-1] = measure(name, run_args)
+            runs[-1]["name"] += " (2nd try)"
         print(f"{name}: share {runs[-1]['share'] * 100:.1f} %, latency {runs[-1]['latency']}")
     text = section(runs, os.cpu_count())
     print(text)
