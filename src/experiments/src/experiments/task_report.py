@@ -30,8 +30,10 @@ class TaskReport:
     _overruns: list = field(default_factory=list, repr=False)
     worst_period: float = None
     latencies: list = field(default_factory=list)  # [s]
-    _sent: deque = field(default_factory=deque, repr=False)  # (joints key, haptic stamp)
-    _arrived: deque = field(default_factory=deque, repr=False)  # (joints key, arrival)
+    unmatched: int = 0  # arrivals whose send was never seen
+    # bounded, so a stream that stops cannot grow them for ever
+    _sent: deque = field(default_factory=lambda: deque(maxlen=5000), repr=False)  # (key, stamp)
+    _arrived: deque = field(default_factory=lambda: deque(maxlen=5000), repr=False)  # (key, t)
     _lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
 
     def add_tool(self, p, phase):
@@ -77,13 +79,22 @@ class TaskReport:
     def _pair(self):
         """Commands arrive in the order they were sent, one arrival each: pair the queues in
         order. A repeated joint value (the robot holding still) cannot pair a new arrival with
-        an old command, and a send whose arrival was missed is dropped at the next match."""
-        while self._sent and self._arrived:
+        an old command, and a send whose arrival was missed is dropped at the next match.
+        An arrival whose send was missed (a subscription that connected later, a message
+        dropped on a loaded machine) is dropped as soon as a later command is seen (one
+        stamped after this arrival: its own send would have come before that one); it used to
+        wait for ever at the head of the queue and block all pairing ("not measured")."""
+        while self._arrived:
             key, arrival = self._arrived[0]
-            while self._sent and self._sent[0][0] != key:
+            index = next((i for i, (k, _) in enumerate(self._sent) if k == key), None)
+            if index is None:
+                if self._sent and self._sent[-1][1] > arrival:
+                    self._arrived.popleft()  # its send was lost
+                    self.unmatched += 1
+                    continue
+                return  # its send is not here yet: keep the arrival
+            for _ in range(index):  # sends whose arrivals were missed
                 self._sent.popleft()
-            if not self._sent:
-                return  # its send is not here yet (or was missed): keep the arrival
             self.latencies.append(arrival - self._sent.popleft()[1])
             self._arrived.popleft()
 

@@ -85,3 +85,17 @@ def test_latency_line_says_what_it_measured():
     r.add_sent([0.1] * 7, 10.000)
     r.add_arrived([0.1] * 7, 10.002)
     assert "(1 commands, haptic stamp to arrival at the simulated server)" in r.text()
+
+
+def test_an_arrival_whose_send_was_missed_does_not_block_the_pairing():
+    """The arrivals' subscription connected first (or a send was dropped): the orphan
+    arrival goes once a later command is seen, and the following commands still pair."""
+    r = TaskReport(TRUTH, depth=0.008, inside=inside)
+    r.add_arrived(np.full(7, 0.3), 0.010)  # its send was never seen
+    r.add_arrived(np.full(7, 0.4), 0.020)
+    r.add_sent(np.full(7, 0.4), 0.018)
+    r.add_arrived(np.full(7, 0.5), 0.031)
+    r.add_sent(np.full(7, 0.5), 0.030)
+    np.testing.assert_allclose(r.latencies, [0.002, 0.001], atol=1e-12)
+    assert r.unmatched == 1
+    assert r.figures()["latency_p50"] == pytest.approx(0.0015)
