@@ -153,7 +153,8 @@ def measure(name, demo_args):
 
 
 def section(runs, cores):
-    first = runs[0]
+    done = [r for r in runs if r["status"] == 0 and r["report"]]
+    first = done[0] if done else runs[0]
     lines = [
         "## CPU budget and latency of the demo (bench/bench_cpu_budget.py)",
         "",
@@ -176,7 +177,7 @@ def section(runs, cores):
         )
     names = sorted(
         {n for r in runs for n, v in r["per_node"].items() if v >= 0.05},
-        key=lambda n: -first["per_node"].get(n, 0.0),
+        key=lambda n: -max(r["per_node"].get(n, 0.0) for r in runs),
     )
     lines += [
         "",
@@ -194,12 +195,26 @@ def section(runs, cores):
         lines.append(f"| {n}{tag} | " + " | ".join(cells) + " |")
     totals = [f"**{sum(r['per_node'].values()):.1f} ({r['share'] * 100:.1f})**" for r in runs]
     lines.append("| **whole system** | " + " | ".join(totals) + " |")
-    met = all(r["share"] <= TARGET_SHARE for r in runs)
+    if len(done) < len(runs):
+        verdict = "not judged (a run failed)"
+    else:
+        verdict = "met" if all(r["share"] <= TARGET_SHARE for r in runs) else "NOT met"
+    busiest = max(r["load"][1] for r in runs)
     lines += [
         "",
         f"Target: the whole demo <= {TARGET_SHARE * 100:.0f} % of the cores "
-        f"(issue 13, camera at the thesis's 15 / 10 Hz): {'met' if met else 'NOT met'}; "
+        f"(issue 13, camera at the thesis's 15 / 10 Hz): {verdict}; "
         "latency p50 <= 2 ms, p99 <= 10 ms on a quiet machine.",
+    ]
+    if busiest > 2.0 * cores:
+        lines += [
+            "",
+            f"Read with care: the load average reached {busiest:.1f} on {cores} cores, so the "
+            "demo was starved (longer wall time, fewer commands, the camera behind its rate): "
+            "its share is then a lower bound of what it needs, and the latency is the "
+            "machine's. Run `make bench` on a quiet machine to judge the targets.",
+        ]
+    lines += [
         "",
         f"The report of the {first['name']} run:",
         "",
