@@ -45,18 +45,23 @@ def trajectory(world, n=6000):
 
 
 def time_render(world, points):
-    """Per-step render cost [us] along ``points`` (after a warm-up)."""
+    """Per-step render cost along ``points`` (after a warm-up): wall time and this thread's
+    CPU time [us]. The CPU time leaves out the time the thread was preempted, so it says what
+    the step costs even when the shared machine is loaded; the wall time is what a loop sees."""
     r = world.scene.renderer
     r.reset(points[0])
     for p in points[:200]:
         r.render(p)
     r.reset(points[0])
     costs = np.empty(len(points))
+    cpu = np.empty(len(points))
+    zero = np.zeros(3)
     for i, p in enumerate(points):
-        t0 = time.perf_counter()
-        world.scene.force(p, np.zeros(3))
+        c0, t0 = time.thread_time(), time.perf_counter()
+        world.scene.force(p, zero)
         costs[i] = time.perf_counter() - t0
-    return costs * 1e6
+        cpu[i] = time.thread_time() - c0
+    return costs * 1e6, cpu * 1e6
 
 
 class Refined(Scene):
@@ -94,17 +99,16 @@ def render_section(rounds=5):
         del os.environ[accel.ENV_FORCE_FALLBACK]
         assert old.scene.renderer.fast is None
         pts = trajectory(fast)
-        costs = {id(fast): [], id(old): []}
+        wall = {id(fast): [], id(old): []}
+        cpu = {id(fast): [], id(old): []}
         for _ in range(rounds):
             for world in (fast, old):
-                costs[id(world)].append(time_render(world, pts))
+                w, c = time_render(world, pts)
+                wall[id(world)].append(w)
+                cpu[id(world)].append(c)
+        n = len(fast.scene.collider.triangles)
         rows.append(
-            (
-                label,
-                len(fast.scene.collider.triangles),
-                np.concatenate(costs[id(fast)]),
-                np.concatenate(costs[id(old)]),
-            )
+            (label, n, *(np.concatenate(d[id(x)]) for d in (wall, cpu) for x in (fast, old)))
         )
     return rows
 
@@ -287,15 +291,20 @@ def main():
         f"step ({accel.status()}, omni.fast_render) and of the old numpy code (the fallback,",
         "TELEOP_PURE_PYTHON=1). Target (issue 13) <= 100 us mean, <= 300 us p99.",
         "",
-        "| scene | triangles | compiled mean / p99 [us] | old code mean / p99 [us] "
-        "| old / compiled (mean) |",
-        "|---|---|---|---|---|",
+        "Wall time is what the loop sees (on a loaded machine it includes preemption); CPU time",
+        "(time.thread_time) is what the step itself costs.",
+        "",
+        "| scene | triangles | compiled wall mean / p99 [us] | old code wall mean / p99 [us] "
+        "| compiled CPU mean / p99 [us] | old code CPU mean / p99 [us] "
+        "| old / compiled (CPU mean) |",
+        "|---|---|---|---|---|---|---|",
     ]
-    for label, n, g, a in rows:
+    for label, n, g, a, gc_, ac in rows:
         lines.append(
             f"| {label} | {n} | {g.mean():.1f} / {np.percentile(g, 99):.1f} | "
             f"{a.mean():.0f} / {np.percentile(a, 99):.0f} | "
-            f"{a.mean() / g.mean():.1f} |"
+            f"{gc_.mean():.1f} / {np.percentile(gc_, 99):.1f} | "
+            f"{ac.mean():.0f} / {np.percentile(ac, 99):.0f} | {ac.mean() / gc_.mean():.1f} |"
         )
     lines += [
         "",
