@@ -195,11 +195,13 @@ def section(runs, cores):
         lines.append(f"| {n}{tag} | " + " | ".join(cells) + " |")
     totals = [f"**{sum(r['per_node'].values()):.1f} ({r['share'] * 100:.1f})**" for r in runs]
     lines.append("| **whole system** | " + " | ".join(totals) + " |")
+    busiest = max(r["load"][1] for r in runs)
     if len(done) < len(runs):
         verdict = "not judged (a run failed)"
+    elif busiest > 2.0 * cores:
+        verdict = "not judged (the machine was loaded, see below)"
     else:
         verdict = "met" if all(r["share"] <= TARGET_SHARE for r in runs) else "NOT met"
-    busiest = max(r["load"][1] for r in runs)
     lines += [
         "",
         f"Target: the whole demo <= {TARGET_SHARE * 100:.0f} % of the cores "
