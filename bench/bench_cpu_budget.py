@@ -1,0 +1,263 @@
+#!/usr/bin/env python3
+"""CPU budget of the whole demo (issue 13 item 1): CPU seconds per node and the system's share.
+
+Runs `scripts/demo.sh` (the full system in simulation with the simulated operator, its own
+master on a free port) with the camera at --rgb-rate / --depth-rate (default the thesis's 15 /
+10 Hz, Table 5), and samples /proc every 0.25 s: every process below the demo is attributed to
+its ROS node (the `__name:=` argument, else the script's name), and its last utime + stime
+(children included) is kept, so a node that exits at the end still counts. The share is
+(sum of CPU seconds) / (wall seconds x cores) over the demo's run, from start to the report.
+The demo's own report (build/demo/report.txt) is appended, latency line included.
+The machine's 1-min load average is printed with the figures (a shared machine: other work
+competes for the same cores and makes the demo slower, not cheaper).
+
+    scripts/env.sh python bench/bench_cpu_budget.py [--rgb-rate 15 --depth-rate 10]
+        [--configs SHSC,SHNC,SCNH,NCNH] [ARGS...]
+
+Each of the thesis's four configurations is one demo run (a few minutes in all); the table
+gives its CPU share and the report's end-to-end latency (issue 13 items 1, 2 and 6). Extra
+ARGS go to full_system.launch. Writes docs/bench/cpu_budget.md (--out).
+Target: <= 60 % of the two cores.
+"""
+
+import argparse
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "docs" / "bench" / "cpu_budget.md"
+TICK = os.sysconf("SC_CLK_TCK")
+TARGET_SHARE = 0.60
+
+
+def read_stat(pid):
+    """(ppid, utime + stime [s] of the process itself) or None if it is gone."""
+    try:
+        text = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return None
+    fields = text[text.rindex(")") + 2 :].split()
+    # fields[1] = ppid; utime, stime are fields 14, 15 of stat (1-based). Not cutime: the
+    # children are sampled themselves (their last sample counts), so it would count them twice
+    ticks = int(fields[11]) + int(fields[12])
+    return int(fields[1]), ticks / TICK
+
+
+def node_name(pid):
+    """The ROS node name of a process (its __name:= argument) or its program's name."""
+    try:
+        argv = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
+    except OSError:
+        return None
+    args = [a.decode(errors="replace") for a in argv if a]
+    for a in args:
+        if a.startswith("__name:="):
+            return a[len("__name:=") :]
+    for a in args[1:]:
+        if a.endswith(".py") or ("/" in a and not a.startswith("-")):
+            return Path(a).name
+    return Path(args[0]).name if args else None
+
+
+def descendants(root):
+    """Pids of every process below ``root`` (included)."""
+    children = {}
+    for entry in os.scandir("/proc"):
+        if entry.name.isdigit():
+            st = read_stat(entry.name)
+            if st is not None:
+                children.setdefault(st[0], []).append(int(entry.name))
+    found, todo = [], [root]
+    while todo:
+        pid = todo.pop()
+        found.append(pid)
+        todo.extend(children.get(pid, []))
+    return found
+
+
+def machine_busy():
+    """(busy, total) jiffies of the whole machine from /proc/stat."""
+    v = [int(x) for x in Path("/proc/stat").read_text().split("\n", 1)[0].split()[1:]]
+    idle = v[3] + v[4]
+    return sum(v) - idle, sum(v)
+
+
+def run(demo_args, period=0.25):
+    """Run the demo; returns (wall s, {node: cpu s}, machine busy share, exit status)."""
+    proc = subprocess.Popen(
+        ["scripts/demo.sh", *demo_args], cwd=ROOT, start_new_session=True, text=True
+    )
+    cpu, names = {}, {}
+    busy0, total0 = machine_busy()
+    t0 = time.monotonic()
+    while proc.poll() is None:
+        for pid in descendants(proc.pid):
+            st = read_stat(pid)
+            if st is None:
+                continue
+            name = node_name(pid)  # each time: rosrun execs the node in the same process
+            if name is not None:
+                names[pid] = name
+            cpu[pid] = st[1]
+        time.sleep(period)
+    wall = time.monotonic() - t0
+    busy1, total1 = machine_busy()
+    per_node = {}
+    for pid, seconds in cpu.items():
+        name = names.get(pid, "?")
+        per_node[name] = per_node.get(name, 0.0) + seconds
+    return wall, per_node, (busy1 - busy0) / max(total1 - total0, 1), proc.returncode
+
+
+#: The thesis's four test configurations (chapter 7): camera calibration and haptic feedback.
+CONFIGS = {
+    "SHSC": ["haptic_feedback:=true", "camera_calibration:=true"],
+    "SHNC": ["haptic_feedback:=true", "camera_calibration:=false"],
+    "SCNH": ["haptic_feedback:=false", "camera_calibration:=true"],
+    "NCNH": ["haptic_feedback:=false", "camera_calibration:=false"],
+}
+SHELLS = {"demo.sh", "bash", "sleep", "roslaunch", "rosmaster", "rosout", "python", "rosrun"}
+
+
+def report_value(text, prefix):
+    """The value after ':' of the report line starting with ``prefix`` ('-' if absent)."""
+    for line in text.splitlines():
+        if line.startswith(prefix):
+            return line.split(":", 1)[1].strip()
+    return "-"
+
+
+def measure(name, demo_args):
+    """One demo run: a dict of its figures."""
+    report = ROOT / "build" / "demo" / "report.txt"
+    report.unlink(missing_ok=True)
+    load_before = os.getloadavg()[0]
+    wall, per_node, machine, status = run(demo_args)
+    text = report.read_text() if report.exists() else ""
+    return {
+        "name": name,
+        "args": demo_args,
+        "wall": wall,
+        "per_node": per_node,
+        "machine": machine,
+        "status": status,
+        "load": (load_before, os.getloadavg()[0]),
+        "share": sum(per_node.values()) / (wall * os.cpu_count()),
+        "latency": report_value(text, "end-to-end latency"),
+        "loop_rate": report_value(text, "haptic loop rate"),
+        "report": text.rstrip(),
+    }
+
+
+def section(runs, cores):
+    done = [r for r in runs if r["status"] == 0 and r["report"]]
+    first = done[0] if done else runs[0]
+    lines = [
+        "## CPU budget and latency of the demo (bench/bench_cpu_budget.py)",
+        "",
+        "`scripts/demo.sh` (full_system.launch in simulation, simulated operator, its own master) "
+        f"in each configuration, {cores} cores; CPU seconds per process from /proc (utime + "
+        "stime, sampled every 0.25 s, each process's last sample), attributed to its ROS node. "
+        "Share = all CPU seconds / (wall seconds x cores) from start to the report. Latency: "
+        "the report's own figure (haptic stamp -> arrival of the joint command at the simulated "
+        "server, commands matched by their joints, see experiments/task_report.py).",
+        "",
+        "| configuration | launch arguments | wall [s] | system share [%] | latency p50 / p99 "
+        "| haptic loop | load avg before / after | machine busy [%] | exit |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in runs:
+        lines.append(
+            f"| {r['name']} | `{' '.join(r['args'])}` | {r['wall']:.1f} | "
+            f"{r['share'] * 100:.1f} | {r['latency']} | {r['loop_rate']} | "
+            f"{r['load'][0]:.2f} / {r['load'][1]:.2f} | {r['machine'] * 100:.0f} | {r['status']} |"
+        )
+    names = sorted(
+        {n for r in runs for n, v in r["per_node"].items() if v >= 0.05},
+        key=lambda n: -max(r["per_node"].get(n, 0.0) for r in runs),
+    )
+    lines += [
+        "",
+        "CPU seconds per node (share of the cores in %):",
+        "",
+        "| node | " + " | ".join(r["name"] for r in runs) + " |",
+        "|---|" + "---|" * len(runs),
+    ]
+    for n in names:
+        tag = " (launch machinery)" if n in SHELLS else ""
+        cells = []
+        for r in runs:
+            seconds = r["per_node"].get(n, 0.0)
+            cells.append(f"{seconds:.1f} ({seconds / (r['wall'] * cores) * 100:.1f})")
+        lines.append(f"| {n}{tag} | " + " | ".join(cells) + " |")
+    totals = [f"**{sum(r['per_node'].values()):.1f} ({r['share'] * 100:.1f})**" for r in runs]
+    lines.append("| **whole system** | " + " | ".join(totals) + " |")
+    busiest = max(r["load"][1] for r in runs)
+    if len(done) < len(runs):
+        verdict = "not judged (a run failed)"
+    elif busiest > 2.0 * cores:
+        verdict = "not judged (the machine was loaded, see below)"
+    else:
+        verdict = "met" if all(r["share"] <= TARGET_SHARE for r in runs) else "NOT met"
+    lines += [
+        "",
+        f"Target: the whole demo <= {TARGET_SHARE * 100:.0f} % of the cores "
+        f"(issue 13, camera at the thesis's 15 / 10 Hz): {verdict}; "
+        "latency p50 <= 2 ms, p99 <= 10 ms on a quiet machine.",
+    ]
+    if busiest > 2.0 * cores:
+        lines += [
+            "",
+            f"Read with care: the load average reached {busiest:.1f} on {cores} cores, so the "
+            "demo was starved (longer wall time, fewer commands, the camera behind its rate): "
+            "its share is then a lower bound of what it needs, and the latency is the "
+            "machine's. Run `make bench` on a quiet machine to judge the targets.",
+        ]
+    lines += [
+        "",
+        f"The report of the {first['name']} run:",
+        "",
+        "```",
+        first["report"] or "(no report)",
+        "```",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rgb-rate", type=float, default=15.0, help="camera RGB rate [Hz]")
+    parser.add_argument("--depth-rate", type=float, default=10.0, help="camera depth rate [Hz]")
+    parser.add_argument(
+        "--configs", default="SHSC,SHNC,SCNH,NCNH", help=f"comma-separated, of {list(CONFIGS)}"
+    )
+    parser.add_argument("--out", type=Path, default=OUT)
+    parser.add_argument("launch_args", nargs="*", help="more full_system.launch arguments")
+    args = parser.parse_args()
+    rates = [f"camera_rgb_rate:={args.rgb_rate:g}", f"camera_depth_rate:={args.depth_rate:g}"]
+    runs = []
+    for name in args.configs.split(","):
+        if name not in CONFIGS:
+            parser.error(f"--configs: {name!r} is not one of {list(CONFIGS)}")
+        run_args = [*rates, *CONFIGS[name], *args.launch_args]
+        runs.append(measure(name, run_args))
+        if runs[-1]["status"] != 0 and not runs[-1]["report"]:
+            # demo.sh starts task_report 3 s after roslaunch: on a loaded machine the master
+            # may not be up yet (task_report cannot connect). One retry, said in the table.
+            print(f"{name}: no report (exit {runs[-1]['status']}), retrying once")
+            runs[-1] = measure(name, run_args)
+            runs[-1]["name"] += " (2nd try)"
+        print(f"{name}: share {runs[-1]['share'] * 100:.1f} %, latency {runs[-1]['latency']}")
+    text = section(runs, os.cpu_count())
+    print(text)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(text)
+    return 0 if all(r["status"] == 0 for r in runs) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
