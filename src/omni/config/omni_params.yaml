@@ -39,3 +39,6 @@ sim_mass: 0.3              # kg, simulated handle
 sim_friction: 1.0          # N s/m, simulated handle
 sim_hand_stiffness: 300.0  # N/m, simulated hand impedance
 sim_hand_damping: 5.0      # N s/m
+# Force Dimension device (device: forcedimension): an uninitialised Sigma.7 is refused unless
+fd_auto_init: false        # true: drd.autoInit() at start (THE DEVICE MOVES; announced first)
+fd_auto_init_delay: 3.0    # s, between the announcement (log, panel) and the motion

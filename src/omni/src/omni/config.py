@@ -50,6 +50,8 @@ class OmniConfig:
     sim_friction: float = 1.0  # N s/m
     sim_hand_stiffness: float = 300.0  # N/m
     sim_hand_damping: float = 5.0  # N s/m
+    fd_auto_init: bool = False  # forcedimension: drd.autoInit() an uninitialised device (moves)
+    fd_auto_init_delay: float = 3.0  # s between announcing the auto-init motion and starting it
 
     @classmethod
     def from_dict(cls, params, package_dir=None):
@@ -68,6 +70,7 @@ class OmniConfig:
                 raise ConfigError(f"~{name} = {getattr(self, name)!r}: allowed {allowed}")
 
         need("device", self.device in DEVICES, " | ".join(DEVICES))
+        need("fd_auto_init_delay", 0.0 <= self.fd_auto_init_delay <= 30.0, "[0, 30] s")
         need("loop_rate", 100.0 <= self.loop_rate <= 5000.0, "[100, 5000] Hz")
         need("spin_time", 0.0 <= self.spin_time <= 0.002, "[0, 0.002] s")
         need("realtime_priority", 0 <= int(self.realtime_priority) <= 99, "an integer in [0, 99]")

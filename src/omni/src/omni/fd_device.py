@@ -1,14 +1,30 @@
 """Force Dimension devices (Sigma.7, Omega, Falcon) through the PyPI package
-``forcedimension-core`` (module ``forcedimension_core``, ctypes bindings of the vendor's DHD
-library), imported lazily so that the rest of the package runs without the SDK.
+``forcedimension-core`` (1.0.0; modules ``forcedimension_core.dhd`` and ``.drd``, ctypes bindings
+of the vendor's DHD/DRD library, one shared library), imported lazily so that the rest of the
+package runs without the SDK.
 
 Frames and units are the SDK's own, which are sigma7_base's: x towards the user, y right, z up,
-m, m/s, N. The Sigma.7 boots with its motors off: ``open`` enables forces in software
-(dhd.enableForce), as the SDK's examples do before the first setForce. Every SDK call that
-returns -1 raises DeviceError with the SDK's own error string.
+m, m/s, N. Ready in one step (``open``):
+
+1. ``drd.open()`` (or ``drd.openID``) and the device's name and SDK version (logged by the node);
+2. ``drd.isInitialized()``: an uninitialised Sigma.7 reads wrong positions, so with
+   ``auto_init`` the driver first announces that the device will move (``announce`` and
+   ``auto_init_delay`` s for the hand to let go), then runs ``drd.autoInit()`` (the device moves
+   to its calibration stops) and checks again; without ``auto_init`` it refuses to open
+   (``DeviceNotInitializedError``), so the main loop never starts on it;
+3. the SDK's gravity compensation on (``dhd.setGravityCompensation(True)``, the SDK's default,
+   set explicitly so a previous program cannot have left it off), forces enabled in software
+   (``dhd.enableForce``: the Sigma.7 boots with them off) and a zero force sent.
+
+Inputs (``get_buttons``): index 0 is the handle's button (the thesis's button 1); on a device
+with a gripper (``dhd.hasGripper``) index 1 is the gripper squeezed (gap below
+``gripper_closed_gap``), a second start input. Every SDK call returning -1 raises DeviceError
+with ``dhd.errorGetLastStr()``.
 """
 
+import ctypes
 import importlib
+import time
 
 import numpy as np
 
@@ -16,14 +32,20 @@ from omni.device import SIGMA7, DeviceError, HapticDevice, clamp_norm
 
 INSTALL_HINT = (
     "install the bindings with `pip install forcedimension-core` and the Force Dimension SDK "
-    "(libdhd.so in /usr/lib, /usr/local/lib or $FORCEDIM_SDK/lib/release/lin-<arch>-gcc)"
+    "(libdrd.so in /usr/lib, /usr/local/lib or $FORCEDIM_SDK/lib/release/lin-<arch>-gcc)"
 )
+#: gripper gap [m] below which the gripper counts as squeezed (the Sigma.7's opens ~0.03 m)
+GRIPPER_CLOSED_GAP = 0.01
+
+
+class DeviceNotInitializedError(DeviceError):
+    """The device's encoders are not initialised (drd.isInitialized() is False)."""
 
 
 def load_dhd(module_name="forcedimension_core.dhd"):
-    """Import the DHD bindings; DeviceError naming the fix when the package or library is absent.
+    """Import the bindings (dhd or drd); DeviceError naming the fix when absent.
 
-    The bindings bind the C library at import time, so a missing libdhd.so shows up as an
+    The bindings bind the C library at import time, so a missing libdrd.so shows up as an
     ImportError, OSError, RuntimeError or AttributeError (None library) from this import.
     """
     try:
@@ -32,17 +54,47 @@ def load_dhd(module_name="forcedimension_core.dhd"):
         raise DeviceError(f"Force Dimension SDK unavailable ({exc}); {INSTALL_HINT}") from exc
 
 
-class ForceDimensionDevice(HapticDevice):
-    """A Force Dimension device; ``dhd`` is the bindings module (injected in tests)."""
+def version_text(version):
+    """``major.minor.release-revision`` (Force Dimension's own notation) of a VersionTuple."""
+    major, minor, release, revision = version
+    return f"{major}.{minor}.{release}-{revision}"
 
-    def __init__(self, spec=SIGMA7, dhd=None, device_id=None):
+
+class ForceDimensionDevice(HapticDevice):
+    """A Force Dimension device; ``dhd``, ``drd`` are the bindings modules (injected in tests).
+
+    ``auto_init``: run drd.autoInit() on an uninitialised device (it moves); ``announce(text)``
+    is called before it moves (the node logs it, the panel shows the log);
+    ``auto_init_delay`` [s] between the announcement and the motion.
+    """
+
+    def __init__(
+        self,
+        spec=SIGMA7,
+        dhd=None,
+        device_id=None,
+        drd=None,
+        auto_init=False,
+        announce=print,
+        auto_init_delay=3.0,
+        gripper_closed_gap=GRIPPER_CLOSED_GAP,
+    ):
         self.spec = spec
         self._dhd = dhd
+        self._drd = drd
         self._requested_id = device_id
+        self.auto_init = bool(auto_init)
+        self.announce = announce
+        self.auto_init_delay = float(auto_init_delay)
+        self.gripper_closed_gap = float(gripper_closed_gap)
         self.id = -1
         self.name = ""
+        self.sdk_version = ""
+        self.has_gripper = False
+        self.auto_initialised = False
         self._buf3 = [0.0, 0.0, 0.0]
         self._frame = [[0.0] * 3 for _ in range(3)]
+        self._gap = ctypes.c_double()
 
     def _check(self, result, call):
         if result == -1:
@@ -52,22 +104,67 @@ class ForceDimensionDevice(HapticDevice):
     def open(self):
         if self._dhd is None:
             self._dhd = load_dhd()
-        dhd = self._dhd
+        if self._drd is None:
+            self._drd = load_dhd("forcedimension_core.drd")
+        dhd, drd = self._dhd, self._drd
         if self._requested_id is None:
-            self.id = dhd.open()
+            self.id = drd.open()
         else:
-            self.id = dhd.openID(self._requested_id)
+            self.id = drd.openID(self._requested_id)
         if self.id == -1:
             raise DeviceError(f"no Force Dimension device could be opened: {dhd.errorGetLastStr()}")
-        self.name = dhd.getSystemName(self.id) or "unknown"
-        self._check(dhd.enableForce(True, ID=self.id), "enableForce")
-        self._check(dhd.setForceAndTorque([0.0] * 3, [0.0] * 3, ID=self.id), "setForceAndTorque")
+        self.name = dhd.getSystemName(ID=self.id) or "unknown"
+        self.sdk_version = version_text(dhd.getSDKVersion())
+        try:
+            self._initialise()
+            self._check(dhd.setGravityCompensation(True, ID=self.id), "setGravityCompensation")
+            self.has_gripper = bool(dhd.hasGripper(ID=self.id))
+            self._check(dhd.enableForce(True, ID=self.id), "enableForce")
+            zero = [0.0, 0.0, 0.0]
+            self._check(dhd.setForceAndTorque(zero, zero, ID=self.id), "setForceAndTorque")
+        except DeviceError:
+            drd.close(self.id)
+            self.id = -1
+            raise
+
+    def _initialise(self):
+        drd = self._drd
+        if drd.isInitialized(ID=self.id):
+            return
+        if not self.auto_init:
+            raise DeviceNotInitializedError(
+                f"{self.name} is not initialised (drd.isInitialized() is False): its positions "
+                "would be wrong, so the main loop cannot start; run with fd_auto_init:=true "
+                "(the device moves to its calibration stops) or initialise it with Force "
+                "Dimension's tools"
+            )
+        self.announce(
+            f"{self.name} is not initialised: drd.autoInit() in {self.auto_init_delay:.0f} s, "
+            "THE DEVICE WILL MOVE: let go of the handle"
+        )
+        time.sleep(self.auto_init_delay)
+        if drd.autoInit(ID=self.id) == -1 or not drd.isInitialized(ID=self.id):
+            raise DeviceNotInitializedError(
+                f"drd.autoInit() failed on {self.name}: {self._dhd.errorGetLastStr()}"
+            )
+        if drd.isRunning(ID=self.id):
+            drd.stop(True, ID=self.id)  # end DRD's regulation, leave the device in force mode
+        self.auto_initialised = True
+        self.announce(f"{self.name} initialised by drd.autoInit()")
+
+    def describe(self):
+        """One line for the log: device, SDK version, initialisation, gripper."""
+        return (
+            f"{self.name} (id {self.id}), Force Dimension SDK {self.sdk_version}, "
+            f"{'initialised by drd.autoInit()' if self.auto_initialised else 'initialised'}, "
+            f"gravity compensation on, {'gripper as input 2' if self.has_gripper else 'no gripper'}"
+        )
 
     def close(self):
         if self._dhd is None or self.id == -1:
             return
         self._dhd.setForceAndTorque([0.0] * 3, [0.0] * 3, ID=self.id)
-        self._dhd.close(self.id)
+        self._drd.close(self.id)
         self.id = -1
 
     def get_position(self):
@@ -85,10 +182,14 @@ class ForceDimensionDevice(HapticDevice):
         return np.array(self._frame)
 
     def get_buttons(self):
-        return [
+        buttons = [
             self._check(self._dhd.getButton(index=i, ID=self.id), "getButton") == 1
             for i in range(self.spec.n_buttons)
         ]
+        if self.has_gripper:
+            self._check(self._dhd.getGripperGap(self._gap, ID=self.id), "getGripperGap")
+            buttons.append(self._gap.value < self.gripper_closed_gap)
+        return buttons
 
     def set_force_and_torque(self, force, torque=None):
         f = clamp_norm(np.asarray(force, dtype=float).reshape(3), self.spec.max_force)
