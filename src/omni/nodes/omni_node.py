@@ -11,7 +11,8 @@ sigma7_handle. With ~registration topic it first waits for the latched /kuka/ws_
 /kuka/home_pose (PoseStamped, iiwa_link_0). Subscribes /kuka/at_home (std_msgs/Bool), and with
 the simulated device /HapticDev/sim_hand (PoseStamped: hand position held through the hand
 impedance; all-zero quaternion releases) and /HapticDev/sim_buttons (std_msgs/Int32 bitmask,
-bit 0 = button 1). Service /omni/set_feedback (std_srvs/SetBool).
+bit 0 = button 1). Services /omni/set_feedback (std_srvs/SetBool), /omni/start (std_srvs/Trigger:
+the same as a press of button 1).
 """
 
 import sys
@@ -24,7 +25,7 @@ import rospy
 import tf2_ros
 from geometry_msgs.msg import PoseStamped, WrenchStamped
 from std_msgs.msg import Bool, Int32
-from std_srvs.srv import SetBool, SetBoolResponse
+from std_srvs.srv import SetBool, SetBoolResponse, Trigger, TriggerResponse
 from visualization_msgs.msg import MarkerArray
 
 from kuka.config import ConfigError as KukaConfigError
@@ -41,7 +42,7 @@ from omni.mesh import MeshError, read_stl
 from omni.registration import RegistrationError, resolve_registration
 from omni.scene import build_scene, work_area_to_haptic
 from omni.sim_device import SimulatedSigma7
-from omni.state_machine import STATE_NAMES
+from omni.state_machine import MAIN_LOOP, STATE_NAMES
 from teleop_msgs.msg import HapticState
 
 BASE, HANDLE, WORLD, ROBOT = "sigma7_base", "sigma7_handle", "chai3d_world", "iiwa_link_0"
@@ -119,8 +120,15 @@ class OmniNode:
                 cfg.sim_mass, cfg.sim_friction, cfg.sim_hand_stiffness, cfg.sim_hand_damping
             )
         else:
-            self.device = ForceDimensionDevice(spec)
+            self.device = ForceDimensionDevice(
+                spec,
+                auto_init=cfg.fd_auto_init,
+                announce=rospy.logwarn,
+                auto_init_delay=cfg.fd_auto_init_delay,
+            )
         self.device.open()
+        if isinstance(self.device, ForceDimensionDevice):
+            rospy.loginfo("omni: device %s", self.device.describe())
         rospy.loginfo(
             "omni: parameters %s; hole at %s m in sigma7_base",
             vars(cfg),
@@ -182,6 +190,7 @@ class OmniNode:
             rospy.Subscriber("/HapticDev/sim_hand", PoseStamped, self._on_sim_hand, queue_size=1)
             rospy.Subscriber("/HapticDev/sim_buttons", Int32, self._on_sim_buttons, queue_size=1)
         rospy.Service("/omni/set_feedback", SetBool, self._on_set_feedback)
+        rospy.Service("/omni/start", Trigger, self._on_start)
         rospy.Timer(rospy.Duration(1.0 / self.cfg.state_rate), self._publish_state)
         rospy.Timer(rospy.Duration(1.0 / self.cfg.marker_rate), self._publish_markers)
 
@@ -215,6 +224,18 @@ class OmniNode:
         self.controller.set_feedback(req.data)
         rospy.loginfo("omni: haptic feedback %s", "on" if req.data else "off")
         return SetBoolResponse(success=True, message=f"feedback {'on' if req.data else 'off'}")
+
+    def _on_start(self, _req):
+        """Software start (the panel's Start, the keyboard): the same as a press of button 1."""
+        refused = self.controller.request_start()
+        deadline = rospy.get_time() + 1.0
+        while not refused and self.controller.machine.state != MAIN_LOOP:
+            if rospy.get_time() > deadline or self.loop.stopped:
+                refused = "the haptic loop did not take the start request within 1 s"
+                break
+            rospy.sleep(0.005)
+        rospy.loginfo("omni: /omni/start: %s", refused or "MAIN_LOOP")
+        return TriggerResponse(success=not refused, message=refused or "MAIN_LOOP")
 
     def _publish_state(self, _event):
         if self.loop.error is not None or self.loop.stopped:

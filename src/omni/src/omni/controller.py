@@ -8,7 +8,7 @@ import numpy as np
 
 from omni.device import clamp_norm
 from omni.effects import clamp_gain, homing_force
-from omni.state_machine import MAIN_LOOP, STOPPED, HapticStateMachine
+from omni.state_machine import HOMING, MAIN_LOOP, STOPPED, HapticStateMachine
 
 
 class HapticController:
@@ -39,6 +39,7 @@ class HapticController:
         self.robot_home = False
         self.feedback = bool(feedback)
         self._pending_feedback = None
+        self._start_requested = False
         scene.feedback_enabled = self.feedback
         scene.renderer.enabled = self.feedback
         self.force = np.zeros(3)
@@ -47,6 +48,18 @@ class HapticController:
         """Request prism/guide feedback on/off; applied by the haptic thread at the next step."""
         self._pending_feedback = bool(enabled)
 
+    def request_start(self):
+        """Ask for the main loop as button 1 would; '' when accepted, else why not.
+
+        Applied by the haptic thread at its next step (the same press-to-start rule).
+        """
+        if self.machine.state != HOMING:
+            return f"the haptic station is in {self.machine.name}, not HOMING"
+        if not self.robot_home:
+            return "the robot has not reported that it is at home yet (/kuka/at_home)"
+        self._start_requested = True
+        return ""
+
     def step(self, position, velocity, buttons):
         """Force (3,) [N] for the handle at ``position`` (3,) m with ``velocity`` (3,) m/s."""
         if self._pending_feedback is not None:
@@ -54,7 +67,9 @@ class HapticController:
             self._pending_feedback = None
             self.scene.set_feedback(self.feedback, position)
         machine = self.machine
-        if machine.update(self.robot_home, bool(buttons) and buttons[0]):
+        start, self._start_requested = self._start_requested, False
+        # any input starts: button 1, or a Sigma.7's gripper squeezed (input 2, fd_device)
+        if machine.update(self.robot_home, any(buttons), start):
             self.scene.reset(position)
         if machine.state == MAIN_LOOP:
             force = self.scene.force(position, velocity)

@@ -24,10 +24,14 @@ class HapticStateMachine:
     def name(self):
         return STATE_NAMES[self.state]
 
-    def update(self, robot_home, button_1):
-        """Advance with the robot-home flag and button 1; return True on entering MAIN_LOOP."""
+    def update(self, robot_home, button_1, start_request=False):
+        """Advance with the robot-home flag and button 1; return True on entering MAIN_LOOP.
+
+        ``start_request``: a software start (the panel's Start, the keyboard, /omni/start),
+        which counts as a press of button 1.
+        """
         self.robot_home = bool(robot_home)
-        pressed = bool(button_1) and not self._button_was_pressed
+        pressed = (bool(button_1) and not self._button_was_pressed) or bool(start_request)
         self._button_was_pressed = bool(button_1)
         if self.state == HOMING and self.robot_home and pressed:
             self.state = MAIN_LOOP

@@ -156,3 +156,35 @@ def test_simulated_device_refuses_bad_parameters_and_use_before_open():
         SimulatedSigma7(mass=0.0)
     with pytest.raises(DeviceError, match="open"):
         SimulatedSigma7().set_force_and_torque(np.zeros(3))
+
+
+def test_a_software_start_is_a_press_of_button_1_and_only_from_homing_with_the_robot_home():
+    c = HapticController(Scene().scene, SIGMA7)
+    x = v = np.zeros(3)
+    assert "at home" in c.request_start()  # robot not home: refused, nothing pending
+    c.robot_home = True
+    c.step(x, v, [True])  # button 1 held since start-up: not a press
+    assert c.machine.state == HOMING
+    assert c.request_start() == ""
+    c.step(x, v, [True])  # the held button does not matter: the request is the press
+    assert c.machine.state == MAIN_LOOP
+    assert "MAIN_LOOP" in c.request_start()
+
+
+def test_a_start_request_is_used_once():
+    c = HapticController(Scene().scene, SIGMA7)
+    c.robot_home = True
+    assert c.request_start() == ""
+    c.machine.state = HOMING
+    c.step(np.zeros(3), np.zeros(3), [False])
+    c.machine.state = HOMING  # e.g. a later HOMING: the old request must not start it again
+    c.step(np.zeros(3), np.zeros(3), [False])
+    assert c.machine.state == HOMING
+
+
+def test_the_gripper_input_starts_like_button_1():
+    c = HapticController(Scene().scene, SIGMA7)
+    c.robot_home = True
+    c.step(np.zeros(3), np.zeros(3), [False, False])
+    c.step(np.zeros(3), np.zeros(3), [False, True])  # Sigma.7 gripper squeezed (input 2)
+    assert c.machine.state == MAIN_LOOP
