@@ -37,6 +37,8 @@ APT_PACKAGES=(
   liburdfdom-dev liburdfdom-tools libeigen3-dev ros-robot-state-publisher
   # visualisation (rviz under Xvfb for tests and screenshots)
   rviz xvfb imagemagick
+  # operator's station: the Qt panel, its live plots, the camera throttled for recording
+  python3-pyqt5 python3-pyqtgraph topic-tools
   # Python
   python3-numpy python3-yaml python3-pytest python3-hypothesis python3-venv python3-pip
 )
