@@ -20,11 +20,16 @@
   <arg name="rviz" default="$(eval optenv('DISPLAY', '') != '')" doc="open the three rviz views (default: when a display exists)"/>
   <arg name="operator" default="false" doc="true: the simulated operator (sim_operator.py) does the task on the simulated handle"/>
   <arg name="kuka_config" default="$(find kuka)/config/kuka_params_rt.yaml" doc="kuka_params_rt.yaml (thesis Table 3)"/>
-  <arg name="output_dir" default="$(optenv ROS_HOME /tmp)" doc="where computation.py writes KukaTWS.csv for this run (mm)"/>
+  <arg name="output_dir" default="$(optenv ROS_HOME /tmp)" doc="where computation.py writes KukaTWS.csv for this run (mm) and the recorder its bags"/>
   <arg name="camera_rgb_rate" default="15.0" doc="simulated camera RGB rate [Hz] (Acusense 15); each moving 1600x1200 frame costs ~0.3 s of CPU in Python"/>
   <arg name="camera_depth_rate" default="10.0" doc="simulated depth and point-cloud rate [Hz] (Acusense 10)"/>
   <arg name="omni_required" default="true" doc="false: the system keeps running when omni_node ends (the robot's watchdog takes it home)"/>
   <arg name="publish_commands" default="false" doc="true: publish /kuka/command and /sim_iiwa/command for the latency report"/>
+  <!-- operator's station (issue 14): panel, session recording, the Sigma.7's auto-init -->
+  <arg name="panel" default="$(eval optenv('DISPLAY', '') != '')" doc="open the operator's panel (station_panel.py; default: when a display exists)"/>
+  <arg name="record" default="false" doc="true: record the session into output_dir as &lt;date&gt;_&lt;time&gt;_&lt;SHSC|SHNC|SCNH|NCNH&gt;_&lt;robot&gt;.bag from the start (the panel's Record button and /station/record toggle it)"/>
+  <arg name="record_camera_rate" default="1.0" doc="camera RGB rate in the bag [Hz], 0 &lt; rate &lt;= 15 (a 1600x1200 frame is 5.8 MB)"/>
+  <arg name="fd_auto_init" default="false" doc="device forcedimension: true runs drd.autoInit() on an uninitialised Sigma.7 (IT MOVES, announced first); false refuses it"/>
 
   <include file="$(find kuka)/launch/kuka.launch">
     <arg name="sim" value="$(arg sim)"/>
@@ -54,7 +59,20 @@
     <arg name="kuka_config" value="$(arg kuka_config)"/>
     <arg name="registration" value="topic"/>
     <arg name="required" value="$(arg omni_required)"/>
+    <arg name="fd_auto_init" value="$(arg fd_auto_init)"/>
   </include>
+
+  <node pkg="omni" type="station_recorder.py" name="station_recorder" output="screen">
+    <param name="output_dir" value="$(arg output_dir)"/>
+    <param name="robot" value="$(arg robot)"/>
+    <param name="camera_calibration" value="$(arg camera_calibration)"/>
+    <param name="haptic_feedback" value="$(arg haptic_feedback)"/>
+    <param name="camera_rate" value="$(arg record_camera_rate)"/>
+    <param name="record_at_start" value="$(arg record)"/>
+  </node>
+  <node if="$(arg panel)" pkg="omni" type="station_panel.py" name="station_panel" output="screen">
+    <param name="camera_calibration" value="$(arg camera_calibration)"/>
+  </node>
 
   <node if="$(arg operator)" pkg="experiments" type="sim_operator.py" name="sim_operator" output="screen">
     <param name="kuka_config" value="$(arg kuka_config)"/>

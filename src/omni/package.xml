@@ -18,6 +18,13 @@
   <depend>tf2_ros</depend>
   <depend>python3-numpy</depend>
   <depend>python3-yaml</depend>
+  <!-- the operator's station: panel, its plots, recording (rosbag, topic_tools throttle) -->
+  <exec_depend>python3-pyqt5</exec_depend>
+  <exec_depend>python3-pyqtgraph</exec_depend>
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>topic_tools</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>

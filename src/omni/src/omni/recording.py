@@ -17,6 +17,7 @@ from pathlib import Path
 #: the camera's RGB image republished at a low rate for the bag (topic_tools throttle)
 CAMERA_SOURCE = "/camera/rgb/image_raw"
 CAMERA_THROTTLED = "/station/camera/rgb/image_raw"
+THROTTLE = "/usr/lib/topic_tools/throttle"  # Debian's topic-tools
 
 #: topics of a session, grouped by what they are for
 SESSION_TOPICS = (
@@ -79,8 +80,15 @@ def record_command(path, topics=SESSION_TOPICS):
     return ["rosbag", "record", "--quiet", "--lz4", "-O", str(path), *topics]
 
 
-def throttle_command(rate_hz, source=CAMERA_SOURCE, target=CAMERA_THROTTLED):
-    """argv of topic_tools' throttle republishing ``source`` at most ``rate_hz`` Hz."""
+def throttle_command(rate_hz, source=CAMERA_SOURCE, target=CAMERA_THROTTLED, program=THROTTLE):
+    """argv of topic_tools' throttle republishing ``source`` at most ``rate_hz`` Hz.
+
+    The program is called by path: Debian's topic-tools ships the binaries without the
+    package.xml that ``rosrun topic_tools`` would look for.
+    """
     if not 0.0 < rate_hz <= 15.0:
         raise RecordingError(f"camera_rate = {rate_hz} Hz: allowed 0 < rate <= 15 (the camera's)")
-    return ["rosrun", "topic_tools", "throttle", "messages", source, str(float(rate_hz)), target]
+    if not Path(program).is_file():
+        raise RecordingError(f"{program} missing: install Debian's topic-tools (scripts/setup.sh)")
+    name = "__name:=station_camera_throttle"
+    return [str(program), "messages", source, str(float(rate_hz)), target, name]

@@ -57,4 +57,6 @@ def test_the_bag_holds_what_replay_and_analysis_need():
     cmd = record_command("/tmp/x.bag")
     assert cmd[:2] == ["rosbag", "record"] and cmd[cmd.index("-O") + 1] == "/tmp/x.bag"
     assert cmd[-len(SESSION_TOPICS) :] == list(SESSION_TOPICS)
-    assert throttle_command(0.5)[-3:] == ["/camera/rgb/image_raw", "0.5", CAMERA_THROTTLED]
+    assert throttle_command(0.5)[2:5] == ["/camera/rgb/image_raw", "0.5", CAMERA_THROTTLED]
+    with pytest.raises(RecordingError, match="topic-tools"):
+        throttle_command(1.0, program="/nonexistent/throttle")
