@@ -30,6 +30,7 @@ from teleop_msgs.msg import HapticState
 TESTS = Path(__file__).resolve().parent
 #: topics whose every message the replay must deliver (low rate, so none can be dropped)
 EXACT = ("/HapticDev/state", "/kuka/ws_center", "/kuka/home_pose", "/omni/scene_markers")
+REPLAYED_AS = {"/station/camera/rgb/image_raw": "/camera/rgb/image_raw"}
 
 
 def free_port():
@@ -97,12 +98,15 @@ class RecordingTest(unittest.TestCase):
         self.assertGreater(counts["/HapticDev/pose"], 10 * counts["/HapticDev/state"])
         self.assertGreaterEqual(counts["/HapticDev/state"], 20)
         self.assertLess(counts["/station/camera/rgb/image_raw"], counts["/HapticDev/state"])
-        replayed = self.replay(path, sorted(counts))
+        # replay.launch puts the throttled image back where the rviz views look for it
+        replay_name = {t: REPLAYED_AS.get(t, t) for t in counts}
+        replayed = self.replay(path, sorted(replay_name.values()))
         self.assertGreater(replayed["robot_description"], 1000, "no robot model in the replay")
         for topic in EXACT:
             self.assertEqual(replayed["counts"][topic], counts[topic], topic)
         for topic in needed:
-            self.assertGreater(replayed["counts"][topic], 0, f"{topic} not replayed")
+            got = replayed["counts"][replay_name[topic]]
+            self.assertGreater(got, 0, f"{topic} not replayed as {replay_name[topic]}")
 
     def replay(self, bag, topics):
         """Run replay.launch on a master of its own; the counts its subscribers saw."""
