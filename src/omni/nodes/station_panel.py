@@ -243,6 +243,7 @@ class StationPanel(QtWidgets.QWidget):
         self.log.setAlignment(QtCore.Qt.AlignLeft)
         self.status = self._label(10)
         self.status.setAlignment(QtCore.Qt.AlignLeft)
+        self.status.setText("replies of the services the controls call appear here")
         layout.addWidget(self.log)
         layout.addWidget(self.status)
         self.resize(980, 720)
@@ -298,7 +299,7 @@ class StationPanel(QtWidgets.QWidget):
         )
         self.info["rates"].setText(
             f"haptic {st.rate_text(h.loop_rate if h else None, self.loop_rate)}, "
-            f"robot {st.rate_text(k.loop_rate if k else None, 1000.0)}"
+            f"robot real-time loop {st.rate_text(k.loop_rate if k else None)}"
         )
         if link.get("/kuka/command", max_age=2.0) is not None:
             latency = st.latency_text(link.latency.get("/kuka/command"), "haptic -> command")

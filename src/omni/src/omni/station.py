@@ -96,9 +96,12 @@ def recording_label(path):
     return Label(f"recording {path}", RED) if path else Label("not recording", GREY)
 
 
-def rate_text(rate_hz, nominal_hz):
+def rate_text(rate_hz, nominal_hz=None):
+    """``998 Hz (nominal 1000)``; without a nominal rate just the measured one."""
     if rate_hz is None:
         return "-"
+    if nominal_hz is None:
+        return f"{rate_hz:.0f} Hz"
     return f"{rate_hz:.0f} Hz (nominal {nominal_hz:.0f})"
 
 

@@ -104,5 +104,6 @@ def test_buttons_are_enabled_where_the_system_allows_them():
 def test_rate_and_latency_text():
     assert st.rate_text(998.4, 1000) == "998 Hz (nominal 1000)"
     assert st.rate_text(None, 1000) == "-"
+    assert st.rate_text(201.7) == "202 Hz"
     assert st.latency_text(0.0123, "haptic -> command") == "12.3 ms (haptic -> command)"
     assert np.isfinite(len(st.latency_text(None, "x")))
