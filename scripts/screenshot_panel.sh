@@ -40,7 +40,7 @@ panel=$!
 system="$system $panel"
 echo "screenshot_panel: system on $ROS_MASTER_URI, display $DISPLAY; waiting for the $phase phase"
 # the simulated operator's phase (latched): shoot while it drills, forces and errors are live
-rostopic echo -p /sim_operator/phase >"$tmp/phase.log" 2>/dev/null &
+PYTHONUNBUFFERED=1 rostopic echo -p /sim_operator/phase >"$tmp/phase.log" 2>/dev/null &
 system="$system $!"
 for _ in $(seq 900); do
   grep -q "$phase" "$tmp/phase.log" && break

@@ -21,6 +21,7 @@ import signal
 import sys
 import threading
 import time
+import traceback
 
 import rospy
 from geometry_msgs.msg import PoseStamped, WrenchStamped
@@ -342,6 +343,11 @@ def main():
     args = parse_args(rospy.myargv(sys.argv)[1:])
     app = QtWidgets.QApplication(sys.argv[:1])
     rospy.init_node("station_panel", disable_signals=True)
+    # PyQt5 aborts the whole program on an exception in a slot unless a hook is set: the
+    # operator's screen must not vanish mid-trial, so log it (with its traceback) and go on
+    sys.excepthook = lambda *exc: rospy.logerr(
+        "station_panel: %s", "".join(traceback.format_exception(*exc))
+    )
     mode = rospy.get_param("~camera_calibration", None)
     history = float(rospy.get_param("~history", 5.0))
     loop_rate = float(rospy.get_param("~loop_rate", 1000.0))

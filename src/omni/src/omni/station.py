@@ -8,6 +8,7 @@ from the system's state (e.g. the feedback button asks for the opposite of what
 unit-tested without Qt and without ROS.
 """
 
+import threading
 from collections import deque
 from dataclasses import dataclass
 
@@ -123,9 +124,11 @@ class History:
             raise ValueError(f"History window = {window} s: must be > 0")
         self.window = float(window)
         self._samples = deque(maxlen=int(max_samples))
+        self._lock = threading.Lock()  # ROS callbacks append while the GUI thread reads
 
     def append(self, t, value):
-        self._samples.append((float(t), value))
+        with self._lock:
+            self._samples.append((float(t), value))
 
     def __len__(self):
         return len(self._samples)
@@ -133,12 +136,14 @@ class History:
     def arrays(self, now):
         """``(t - now, values)``: times (n,) in s (<= 0), values (n,) or (n, k), last window."""
         start = now - self.window
-        while self._samples and self._samples[0][0] < start:
-            self._samples.popleft()
-        if not self._samples:
+        with self._lock:
+            while self._samples and self._samples[0][0] < start:
+                self._samples.popleft()
+            samples = list(self._samples)
+        if not samples:
             return np.zeros(0), np.zeros(0)
-        t = np.array([s[0] for s in self._samples]) - now
-        return t, np.array([s[1] for s in self._samples], dtype=float)
+        t = np.array([s[0] for s in samples]) - now
+        return t, np.array([s[1] for s in samples], dtype=float)
 
 
 @dataclass(frozen=True)

@@ -1,5 +1,7 @@
 """The station panel's Qt-free model: labels and colours, plot history, buttons -> services."""
 
+import threading
+
 import numpy as np
 import pytest
 
@@ -107,3 +109,25 @@ def test_rate_and_latency_text():
     assert st.rate_text(201.7) == "202 Hz"
     assert st.latency_text(0.0123, "haptic -> command") == "12.3 ms (haptic -> command)"
     assert np.isfinite(len(st.latency_text(None, "x")))
+
+
+def test_history_can_be_read_while_another_thread_appends():
+    """The panel's GUI thread reads while rospy's threads append (a crash seen under load)."""
+    h = st.History(window=1e9, max_samples=500)
+    done = threading.Event()
+
+    def writer():
+        i = 0
+        while not done.is_set():
+            h.append(i, float(i))
+            i += 1
+
+    thread = threading.Thread(target=writer)
+    thread.start()
+    try:
+        for _ in range(2000):
+            t, v = h.arrays(now=1e6)
+            assert t.shape == v.shape
+    finally:
+        done.set()
+        thread.join()
