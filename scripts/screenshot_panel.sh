@@ -13,7 +13,7 @@ out="$(realpath -m "${1:-$ROOT/docs/screenshots/station_panel.png}")"; wait_s="$
 phase="${PHASE:-DRILL}"
 [[ "$wait_s" =~ ^[0-9]+$ && "$wait_s" -ge 1 ]] || {
   echo "screenshot_panel: SECONDS '$wait_s' must be a whole number >= 1" >&2; exit 2; }
-for tool in Xvfb roslaunch rostopic import; do
+for tool in Xvfb roslaunch import; do
   command -v "$tool" >/dev/null || { echo "screenshot_panel: '$tool' not on PATH" >&2; exit 2; }
 done
 set +u  # Debian's ROS profile scripts read unset variables
@@ -40,14 +40,13 @@ panel=$!
 system="$system $panel"
 echo "screenshot_panel: system on $ROS_MASTER_URI, display $DISPLAY; waiting for the $phase phase"
 # the simulated operator's phase (latched): shoot while it drills, forces and errors are live
-PYTHONUNBUFFERED=1 rostopic echo -p /sim_operator/phase >"$tmp/phase.log" 2>/dev/null &
-system="$system $!"
-for _ in $(seq 900); do
-  grep -q "$phase" "$tmp/phase.log" && break
+for _ in $(seq 900); do  # sim_operator logs each phase as it enters it
+  grep -q "sim_operator: $phase" "$tmp/system.log" && break
   kill -0 "$panel" 2>/dev/null || { tail -20 "$tmp/panel.log" >&2; exit 1; }
   sleep 1
 done
-grep -q "$phase" "$tmp/phase.log" || { echo "screenshot_panel: no $phase phase in 900 s" >&2; exit 1; }
+grep -q "sim_operator: $phase" "$tmp/system.log" || {
+  echo "screenshot_panel: no $phase phase in 900 s" >&2; exit 1; }
 sleep "$wait_s"
 kill -0 "$panel" 2>/dev/null || { tail -20 "$tmp/panel.log" >&2; exit 1; }
 import -window "Operator's station" "$out"
