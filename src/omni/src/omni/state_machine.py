@@ -26,11 +26,15 @@ class HapticStateMachine:
     def name(self):
         return STATE_NAMES[self.state]
 
-    def update(self, robot_home, button_1, robot_halted=False):
+    def update(self, robot_home, button_1, robot_halted=False, start_request=False):
         """Advance with the robot-home flag and button 1; return True on entering MAIN_LOOP.
-        robot_halted (the robot side STOPPED or in EMERGENCY) takes MAIN_LOOP back to HOMING."""
+
+        ``robot_halted`` (the robot side STOPPED or in EMERGENCY) takes MAIN_LOOP back to
+        HOMING. ``start_request``: a software start (the panel's Start, the keyboard,
+        /omni/start), which counts as a press of button 1.
+        """
         self.robot_home = bool(robot_home)
-        pressed = bool(button_1) and not self._button_was_pressed
+        pressed = (bool(button_1) and not self._button_was_pressed) or bool(start_request)
         self._button_was_pressed = bool(button_1)
         if robot_halted and self.state == MAIN_LOOP:
             self.state = HOMING
