@@ -116,11 +116,14 @@ class SimIiwaServer(KstMainThread):
         self._rel_vel = 0.0
         self._slot, self._slot_version = None, 0
         self._servo_flag = self._servo_active = False
+        self._servo_t0, self._servo_cycles = 0.0, 0
 
     # --- state read by tests and nodes (thread-safe copies) ---------------------------------
     @property
     def joints(self):
+        """The measured joints (7,) [rad], up to date to the last 1 ms servo cycle."""
         with self._cond:
+            self._advance_servo()
             return self._joints.copy()
 
     @property
@@ -277,6 +280,7 @@ class SimIiwaServer(KstMainThread):
         """The first len(values) <= 7 joints of the target (a `jp` or `jf` line)."""
         arrival, wall = time.monotonic(), time.time()
         with self._cond:
+            self._advance_servo(arrival)  # the cycles before it ran towards the old target
             self._jpos[: len(values)] = values
             self._jpos_time = arrival
             servo, target = self._mode == "servo", self._jpos.copy()

@@ -22,7 +22,7 @@ from kuka.java_numbers import JavaNumberFormatError, java_parse_double
 from kuka.kst_client import N_JOINTS
 from kuka.servo_law import SERVO_CYCLE, servo_step
 
-MAX_CATCH_UP = 50  # servo cycles applied at once after a late wake-up (50 ms)
+MAX_CATCH_UP = 200  # servo cycles applied at once at most (a longer stall is lost time)
 
 
 class _CommandError(Exception):
@@ -102,30 +102,37 @@ class KstMainThread:
                 if self._jpos_time is None or self._jpos_time < active_at:
                     self._jpos = self._joints.copy()
                 self._servo_active = True
-            self._servo_loop()
+                self._servo_t0, self._servo_cycles = time.monotonic(), 0
+            while not self._stop.is_set():
+                time.sleep(1.0 / self.rate)
+                with self._cond:
+                    if not self._servo_flag or not self._advance_servo():
+                        return
         finally:
             with self._cond:
                 self._mode, self._servo_active, self._servo_flag = "idle", False, False
                 self._cond.notify_all()
 
-    def _servo_loop(self):
-        """The server's direct-servo loop: the law once per elapsed 1 ms cycle."""
+    def _advance_servo(self, now=None):
+        """Under the lock: the law once per 1 ms cycle elapsed since the last call, with the
+        target that held during them (the reader calls this before it stores a new target and
+        before it reads the joints, so a late wake-up of this thread changes nothing); False
+        when a destination beyond a joint limit ends the servo."""
+        if not (self._servo_active and self._servo_flag):
+            return True
+        now = time.monotonic() if now is None else now
+        total = int((now - self._servo_t0) / SERVO_CYCLE)
+        due, self._servo_cycles = min(total - self._servo_cycles, MAX_CATCH_UP), total
         max_step = self.model.velocity_limits * SERVO_CYCLE
-        t0, cycles = time.monotonic(), 0
-        while not self._stop.is_set():
-            time.sleep(1.0 / self.rate)
-            total = int((time.monotonic() - t0) / SERVO_CYCLE)
-            due, cycles = min(total - cycles, MAX_CATCH_UP), total
-            with self._cond:
-                if not self._servo_flag:
-                    return
-                q = self._joints
-                for _ in range(due):
-                    q = servo_step(q, self._jpos, max_step)
-                if not self.model.within_limits(q):  # refused destination: the servo ends
-                    self.servo_end_reason = "a servo destination beyond a joint limit"
-                    return
-                self._joints = q
+        q = self._joints
+        for _ in range(max(due, 0)):
+            q = servo_step(q, self._jpos, max_step)
+        if not self.model.within_limits(q):  # a refused destination: the servo ends
+            self.servo_end_reason = "a servo destination beyond a joint limit"
+            self._servo_flag = False
+            return False
+        self._joints = q
+        return True
 
     def _run_ptp(self):
         self._reply("done")  # accepted
