@@ -228,6 +228,11 @@ def main():
         )
         + " |",
         "",
+        "The socket figures come from a stream paced by the client: on a loaded machine it "
+        "stalls, the robot closes up on the last target meanwhile and the next one jumps, so "
+        "the ramp lag samples can fall below the law's steady figure; the step response "
+        "(a constant target) does not depend on the stream.",
+        "",
         "Reading: the lag grows as the square root of the speed (f is quadratic near 0), so a "
         "slow motion is followed closely in relative terms but never exactly; a commanded "
         "pose is reached to 1e-4 rad only about 0.4 s after the last target change (the "
