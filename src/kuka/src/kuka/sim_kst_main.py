@@ -122,10 +122,12 @@ class KstMainThread:
             return True
         now = time.monotonic() if now is None else now
         total = int((now - self._servo_t0) / SERVO_CYCLE)
+        if total <= self._servo_cycles:  # `now` taken before another thread advanced further
+            return True
         due, self._servo_cycles = min(total - self._servo_cycles, MAX_CATCH_UP), total
         max_step = self.model.velocity_limits * SERVO_CYCLE
         q = self._joints
-        for _ in range(max(due, 0)):
+        for _ in range(due):
             q = servo_step(q, self._jpos, max_step)
         if not self.model.within_limits(q):  # a refused destination: the servo ends
             self.servo_end_reason = "a servo destination beyond a joint limit"
