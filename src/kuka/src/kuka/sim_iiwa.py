@@ -207,12 +207,15 @@ class SimIiwaServer(KstMainThread):
             listener.close()
 
     def terminate(self, reason):
-        """End the application: the servo stops, a running PTP finishes, the port closes."""
+        """End the application: the servo stops, a running PTP finishes, the port closes
+        (before app_state says terminated)."""
+        self._close_listener()
         with self._cond:
             self.app_state, self.end_reason = "terminated", reason
             self._servo_flag = False
+            if self._mode == "servo":
+                self._mode = "idle"
             self._cond.notify_all()
-        self._close_listener()
 
     def _accept(self):
         """The one client of this application run, or None (timeout: terminated; or stop)."""
