@@ -92,7 +92,9 @@ def test_unsafe_command_is_not_sent(rig):
     controller.step()
     assert controller.mode == Mode.EMERGENCY  # a failed safety check
     assert "IK did not converge" in controller.reason
-    np.testing.assert_array_equal(server.servo_target, sent)
+    # the halt holds where the robot is (its measured joints, within the servo law's lag of
+    # the last setpoint), never anywhere near a solution for the unreachable target
+    np.testing.assert_allclose(server.servo_target, sent, atol=2e-3)
 
 
 @pytest.mark.parametrize("rig", [{"nak_after": 40}, {"drop_after": 40}], indirect=True)
