@@ -8,12 +8,16 @@ cd "$ROOT"
 source scripts/env.sh
 mkdir -p docs/bench
 status=0
-for b in bench/bench_*.py; do
+# --gather: only rebuild docs/benchmarks.md from the sections in docs/bench/ (no benchmark runs)
+[[ "${1:-}" == "--gather" ]] && GATHER_ONLY=1 || GATHER_ONLY=0
+((GATHER_ONLY)) || for b in bench/bench_*.py; do
   echo "== $b"
   python "$b" || { echo "benchmark $b FAILED"; status=1; }
 done
-echo "== bench/bench_e2e_latency.py --with-omni (the whole system)"
-python bench/bench_e2e_latency.py --with-omni || { echo "benchmark e2e --with-omni FAILED"; status=1; }
+if ! ((GATHER_ONLY)); then
+  echo "== bench/bench_e2e_latency.py --with-omni (the whole system)"
+  python bench/bench_e2e_latency.py --with-omni || { echo "benchmark e2e --with-omni FAILED"; status=1; }
+fi
 {
   echo "# Benchmarks"
   echo
