@@ -83,7 +83,8 @@ def test_a_required_node_dying_of_a_bad_parameter_fails_the_watched_launch(tmp_p
         timeout=300,
         env=env,
     )
-    assert "has died" in log.read_text()  # roslaunch itself went on to exit 0
+    text = log.read_text()
+    assert "has died" in text, text[-3000:]  # roslaunch itself went on to exit 0
     assert result.returncode == 1
     verdict = [ln for ln in result.stderr.splitlines() if ln.startswith("launch_watch:")]
     assert len(verdict) == 1, result.stderr
