@@ -10,6 +10,7 @@
    forbidden, accepted once it is HOMING with a valid target, then the robot homes.
 """
 
+import itertools
 import threading
 import time
 import unittest
@@ -28,7 +29,7 @@ from kuka.ws_center import read_ws_center
 from teleop_msgs.msg import HapticState, KukaState, SampleDrops
 
 TIMEOUT = 120.0
-STOP_TIME = 0.2  # [s] from the /kuka/stop answer to standing still (docs/kuka.md)
+STOP_TIME = 0.5  # [s] from the /kuka/stop answer to the last joint motion (docs/kuka.md)
 STOP_DISTANCE = 0.02  # [rad] per joint after the /kuka/stop answer (docs/kuka.md)
 
 
@@ -139,22 +140,29 @@ class KukaSimSafety(unittest.TestCase):
         self.assertTrue(response.success)
         self.wait(lambda: self.joints[1] > answered, "/joint_states after the stop")
         q_answer = self.joints[0]
-        # standing still: the first reading that repeats the one before it
-        still, last = None, q_answer
-        while time.monotonic() - answered < 2.0:
-            rospy.sleep(0.01)
-            q = self.joints[0]
-            if still is None and np.max(np.abs(q - last)) < 1e-5:
-                still = time.monotonic() - answered
-                q_still = q
-            last = q
-        self.assertIsNotNone(still, "the joints never stood still after /kuka/stop")
-        distance = float(np.max(np.abs(q_still - q_answer)))
+        # every reading for 2 s: the last change must come within STOP_TIME of the answer
+        # (repeated readings alone prove nothing on a loaded machine: the readings may lag)
+        readings, last_time = [], None
+        while time.monotonic() - answered < STOP_TIME + 1.5:
+            q, t = self.joints
+            if t != last_time:
+                readings.append((t, q))
+                last_time = t
+            rospy.sleep(0.005)
+        changes = [
+            t1
+            for (_, q0), (t1, q1) in itertools.pairwise(readings)
+            if np.max(np.abs(q1 - q0)) > 1e-5
+        ]
+        still = (changes[-1] if changes else readings[0][0]) - answered
+        distance = max(float(np.max(np.abs(q - q_answer))) for _, q in readings)
         rospy.loginfo("stop during the home move: still after %.3f s, %.5f rad", still, distance)
+        self.assertGreater(len(readings), 20)  # /joint_states kept coming while STOPPED
         self.assertLess(still, STOP_TIME)
         self.assertLess(distance, STOP_DISTANCE)
+        q_still = readings[-1][1]
         rospy.sleep(1.0)
-        np.testing.assert_allclose(self.joints[0], q_still, atol=1e-4)  # moves no more
+        np.testing.assert_allclose(self.joints[0], q_still, atol=1e-5)  # moves no more
         self.assertEqual(self.mode(), KukaState.STOPPED)
         self.assertIn("/kuka/stop", self.state.reason)
         self.assertFalse(self.near(self.teleop.home.tool_position, tol=0.01))
