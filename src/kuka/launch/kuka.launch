@@ -11,7 +11,7 @@
   <arg name="follow_main_loop" default="false" doc="true: listener.py sends targets only while /HapticDev/state is MAIN_LOOP (the robot holds home while the haptic station homes)"/>
   <arg name="publish_commands" default="false" doc="true: kuka_test publishes /kuka/command and sim_iiwa /sim_iiwa/command (latency measurement)"/>
 
-  <arg name="max_sample_age" default="0.005" doc="listener.py drops a /HapticDev/pose sample older or newer than this [s] (kuka_test allows twice as much for /Pose4kuka)"/>
+  <arg name="max_sample_age" default="0.1" doc="listener.py drops a /HapticDev/pose sample older or newer than this [s], (0.0001, 10] (kuka_test allows twice as much for /Pose4kuka); 0.1 s: 5-20 ms dropped too many on a loaded 2-core machine (docs/kuka.md)"/>
 
   <!-- Local by default: with neither ROS_IP nor ROS_HOSTNAME set, every node binds and
        advertises on loopback only (rosgraph binds 127.0.0.1 for ROS_HOSTNAME=localhost);

@@ -31,7 +31,7 @@ ip), ~port (the config's port), ~port_param (name of a parameter holding the por
 wait), ~ws_center_timeout (120 s), ~publish_commands (false; true: /kuka/command,
 sensor_msgs/JointState, header.stamp = the haptic stamp of the target that produced the
 command, position = the joints sent [rad], one message per servo command), ~max_sample_age
-(0.01 s, of the /Pose4kuka stamps).
+(0.2 s, of the /Pose4kuka stamps).
 """
 
 import sys
@@ -64,7 +64,7 @@ WS_CENTER_SOURCES = ("file", "topic")
 
 
 #: Default ~max_sample_age [s] of a /Pose4kuka stamp (the haptic sample's: two hops old).
-MAX_SAMPLE_AGE = 0.01
+MAX_SAMPLE_AGE = 0.2
 
 
 class MoveInterruptedError(Exception):

@@ -19,7 +19,7 @@ and redo setupROS on every new one, so that after a camera calibration the mappi
 the one kuka_test.py homes to; haptic samples before the first centre are dropped),
 ~follow_main_loop (false; true: send /Pose4kuka only while /HapticDev/state is MAIN_LOOP, so
 the robot holds its home pose while the haptic station is still HOMING, thesis 6.2.3; the
-workspace status is published on every accepted sample either way), ~max_sample_age (0.005 s).
+workspace status is published on every accepted sample either way), ~max_sample_age (0.1 s).
 """
 
 import sys
@@ -43,7 +43,7 @@ from teleop_msgs.msg import HapticState, KukaState, SampleDrops, WorkspaceStatus
 BASE = "iiwa_link_0"
 HAPTIC_FRAME = "sigma7_base"
 WS_CENTER_SOURCES = ("file", "topic")
-MAX_SAMPLE_AGE = 0.005  # default ~max_sample_age [s]
+MAX_SAMPLE_AGE = 0.1  # default ~max_sample_age [s] (docs/kuka.md: why not a few ms)
 
 
 def log_teleop(teleop, what):
