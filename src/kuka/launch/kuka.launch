@@ -7,7 +7,7 @@
   <arg name="config" default="$(find kuka)/config/kuka_params_rt.yaml" doc="kuka_params_rt.yaml"/>
   <arg name="ws_center_file" default="$(find kuka)/config/KukaTWS.csv" doc="T_KUKA^WS in mm; empty: centre of the limits"/>
   <arg name="ws_center_source" default="file" doc="file: ws_center_file at start; topic: wait for the latched /kuka/ws_center (computation.py)"/>
-  <arg name="calibration_position" default="" doc="'': no calibration move; 'config': config/calibration.yaml; or '[x, y, z]' mm (tool tip in iiwa_link_0): PTP there, call /camera/calibrate, wait for /kuka/ws_center (needs ws_center_source:=topic)"/>
+  <arg name="calibration_position" default="" doc="'': no calibration move; 'config': config/calibration.yaml; or '[x, y, z]' mm (tool tip in iiwa_link_0): move there (guarded), call /camera/calibrate, wait for /kuka/ws_center (needs ws_center_source:=topic)"/>
   <arg name="follow_main_loop" default="false" doc="true: listener.py sends targets only while /HapticDev/state is MAIN_LOOP (the robot holds home while the haptic station homes)"/>
   <arg name="publish_commands" default="false" doc="true: kuka_test publishes /kuka/command and sim_iiwa /sim_iiwa/command (latency measurement)"/>
 
