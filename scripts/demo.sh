@@ -23,7 +23,11 @@ scripts/launch_watch.py --log "$RUN/roslaunch.log" -- roslaunch -p "$port" \
 launch=$!
 report=
 trap 'kill $report 2>/dev/null; kill -INT $launch 2>/dev/null; wait $launch 2>/dev/null' EXIT
-sleep 3
+# Wait for the master (a loaded machine may need more than a few seconds), or the launch's end.
+until python -c 'import rosgraph; rosgraph.Master("/demo").getPid()' 2>/dev/null; do
+  kill -0 "$launch" 2>/dev/null || break
+  sleep 1
+done
 echo "demo: calibrating, homing, then the simulated operator drills (a few minutes)"
 rosrun experiments task_report.py _timeout:=900 _report_file:="$RUN/report.txt" &
 report=$!
