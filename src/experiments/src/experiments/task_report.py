@@ -11,6 +11,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+UNMATCHED_AGE = 1.0  # [s] an arrival waits this long for its command before it is dropped
+
 
 @dataclass
 class TaskReport:
@@ -63,13 +65,19 @@ class TaskReport:
     def _pair(self):
         """Commands arrive in the order they were sent, one arrival each: pair the queues in
         order. A repeated joint value (the robot holding still) cannot pair a new arrival with
-        an old command, and a send whose arrival was missed is dropped at the next match."""
+        an old command, and a send whose arrival was missed is dropped at the next match. An
+        arrival that no command matches for UNMATCHED_AGE (a setpoint of a guarded home or
+        calibration move, which no haptic sample produced) is dropped."""
         while self._sent and self._arrived:
             key, arrival = self._arrived[0]
-            while self._sent and self._sent[0][0] != key:
+            index = next((i for i, (k, _) in enumerate(self._sent) if k == key), None)
+            if index is None:
+                if self._arrived[-1][1] - arrival > UNMATCHED_AGE:
+                    self._arrived.popleft()
+                    continue
+                return  # its send is not here yet (two topics, two callbacks): keep it
+            for _ in range(index):
                 self._sent.popleft()
-            if not self._sent:
-                return  # its send is not here yet (or was missed): keep the arrival
             self.latencies.append(arrival - self._sent.popleft()[1])
             self._arrived.popleft()
 

@@ -65,3 +65,16 @@ def test_a_send_whose_arrival_was_missed_is_skipped():
     r.add_sent(np.ones(7), 0.5)
     r.add_arrived(np.ones(7), 0.502)
     np.testing.assert_allclose(r.latencies, [0.002], atol=1e-12)
+
+
+def test_setpoints_of_a_guarded_move_do_not_block_the_latency_pairing():
+    """kuka_test streams its home and calibration moves through the servo: those arrivals at
+    the simulated server have no /kuka/command; teleoperation's must still pair."""
+    r = TaskReport(TRUTH, depth=0.008, inside=inside)
+    for i in range(100):  # the home move: arrivals only
+        r.add_arrived(np.full(7, 0.001 * i), 10.0 + 0.001 * i)
+    for i in range(5):  # then teleoperation, each command 2 ms before its arrival
+        q = np.full(7, 1.0 + 0.01 * i)
+        r.add_sent(q, 12.0 + 0.1 * i)
+        r.add_arrived(q, 12.002 + 0.1 * i)
+    np.testing.assert_allclose(r.latencies, [0.002] * 5, atol=1e-9)
