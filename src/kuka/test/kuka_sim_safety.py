@@ -44,6 +44,9 @@ class KukaSimSafety(unittest.TestCase):
         rospy.Subscriber("/kuka/state", KukaState, cls.on_state, queue_size=10)
         rospy.Subscriber("/joint_states", JointState, cls.on_joints, queue_size=10)
         rospy.Subscriber("/kuka/dropped_samples", SampleDrops, cls.on_drops, queue_size=10)
+        cls.target_drops = None
+        rospy.Subscriber("/kuka/dropped_targets", SampleDrops, cls.on_target_drops, queue_size=10)
+        cls.bad_target = rospy.Publisher("/Pose4kuka", PoseStamped, queue_size=10)
         rospy.Subscriber("/Pose4kuka", PoseStamped, cls.on_target, queue_size=100)
         cls.haptic = rospy.Publisher("/HapticDev/pose", PoseStamped, queue_size=10)
         cls.haptic_state = rospy.Publisher("/HapticDev/state", HapticState, queue_size=1)
@@ -69,6 +72,10 @@ class KukaSimSafety(unittest.TestCase):
     @classmethod
     def on_drops(cls, msg):
         cls.drops = msg
+
+    @classmethod
+    def on_target_drops(cls, msg):
+        cls.target_drops = msg
 
     @classmethod
     def on_target(cls, _msg):
@@ -205,6 +212,23 @@ class KukaSimSafety(unittest.TestCase):
             and min(self.drops.non_finite, self.drops.bad_quaternion, self.drops.wrong_frame) > 0
             and min(self.drops.too_old, self.drops.too_new, self.drops.out_of_order) > 0,
             "every kind of glitch counted on /kuka/dropped_samples",
+        )
+        # kuka_test filters /Pose4kuka the same way: a zero quaternion and a NaN position
+        # published there directly are dropped and counted, teleoperation goes on
+        for make_bad in ("quaternion", "nan"):
+            bad = PoseStamped()
+            bad.header.stamp, bad.header.frame_id = rospy.Time.now(), "iiwa_link_0"
+            bad.pose.position.x = float("nan") if make_bad == "nan" else 0.6
+            bad.pose.orientation.w = 1.0 if make_bad == "nan" else 0.0
+            for _ in range(5):
+                bad.header.stamp = rospy.Time.now()
+                self.bad_target.publish(bad)
+                rospy.sleep(0.02)
+        self.wait(
+            lambda: self.target_drops is not None
+            and self.target_drops.bad_quaternion > 0
+            and self.target_drops.non_finite > 0,
+            "the bad /Pose4kuka counted on /kuka/dropped_targets",
         )
         self.assertEqual(self.mode(), KukaState.REAL_TIME)
         modes = set(self.modes_seen[seen:])
