@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 
+
 @dataclass
 class TaskReport:
     truth: np.ndarray  # (3,) ground-truth hole mouth [m]
@@ -83,7 +84,9 @@ class TaskReport:
         An arrival whose send was missed (a subscription that connected later, a message
         dropped on a loaded machine) is dropped as soon as a later command is seen (one
         stamped after this arrival: its own send would have come before that one); it used to
-        wait for ever at the head of the queue and block all pairing ("not measured")."""
+        wait for ever at the head of the queue and block all pairing ("not measured"). The
+        setpoints of a guarded home or calibration move, which no haptic sample produced, are
+        such arrivals."""
         while self._arrived:
             key, arrival = self._arrived[0]
             index = next((i for i, (k, _) in enumerate(self._sent) if k == key), None)
