@@ -12,7 +12,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 
-
 @dataclass
 class TaskReport:
     truth: np.ndarray  # (3,) ground-truth hole mouth [m]
