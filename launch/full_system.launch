@@ -25,6 +25,8 @@
   <arg name="camera_depth_rate" default="10.0" doc="simulated depth and point-cloud rate [Hz] (Acusense 10)"/>
   <arg name="omni_required" default="true" doc="false: the system keeps running when omni_node ends (the robot's watchdog takes it home)"/>
   <arg name="publish_commands" default="false" doc="true: publish /kuka/command and /sim_iiwa/command for the latency report"/>
+  <arg name="sim_world" default="$(find camera)/config/sim_world.yaml" doc="ground truth of the simulated world (a per-trial draw: camera.world_model); the camera renders it, the operator aims at its hole"/>
+  <arg name="operator_seed" default="0" doc="seed of the simulated operator's per-trial draw (experiments/config/operator.yaml)"/>
 
   <include file="$(find kuka)/launch/kuka.launch">
     <arg name="sim" value="$(arg sim)"/>
@@ -46,6 +48,7 @@
     <arg name="calibrate_at_start" value="false"/>
     <arg name="rgb_rate" value="$(arg camera_rgb_rate)"/>
     <arg name="depth_rate" value="$(arg camera_depth_rate)"/>
+    <arg name="sim_world" value="$(arg sim_world)"/>
   </include>
 
   <include file="$(find omni)/launch/omni_node.launch">
@@ -58,6 +61,8 @@
 
   <node if="$(arg operator)" pkg="experiments" type="sim_operator.py" name="sim_operator" output="screen">
     <param name="kuka_config" value="$(arg kuka_config)"/>
+    <param name="sim_world" value="$(arg sim_world)"/>
+    <param name="seed" value="$(arg operator_seed)"/>
   </node>
 
   <group if="$(arg rviz)">

@@ -1,29 +1,38 @@
 #!/usr/bin/env python3
 """sim_operator.py: a simulated person at the simulated Sigma.7 doing the drilling task.
 
-Waits for the workspace centre (/kuka/ws_center, latched) and for the haptic station to be
-HOMING with the robot at home, presses button 1 (/HapticDev/sim_buttons), and once the
-station is in MAIN_LOOP moves the hand (/HapticDev/sim_hand, held through the simulated hand
-impedance, so it feels the rendered forces) through experiments.operator.SimulatedOperator's plan,
-reading the handle on /HapticDev/pose (sigma7_base) to yield to the guide once the burr is
-through the guide's hole. Publishes the phase on /sim_operator/phase (std_msgs/String,
-latched; DONE at the end).
+Waits for the workspace centre (/kuka/ws_center, latched: it fixes the home pose the mapping
+is anchored to) and for the haptic station to be HOMING with the robot at home, presses
+button 1 (/HapticDev/sim_buttons), and once the station is in MAIN_LOOP moves the hand
+(/HapticDev/sim_hand, held through the simulated hand impedance, so it feels the rendered
+forces) along experiments.operator.SimulatedOperator's intended path. The person aims at the
+TRUE hole of the simulated world (~sim_world: what they see in the real scene), not at the
+calibrated workspace centre, and sees the robot's measured tool tip (tf iiwa_link_0 ->
+tool_tip); it never reads the handle. Publishes the phase on /sim_operator/phase
+(std_msgs/String, latched; DONE at the end).
 
-Params: ~kuka_config (kuka_params_rt.yaml: centre line, scaling), ~rate (200 Hz), ~start_delay
-(s after MAIN_LOOP), and the OperatorParams fields (approach_height, side_offset, aim_error,
-guide_height, depth, speed, drill_speed, dwell, tremor_amplitude, tremor_frequency, seed; SI
-units).
+Params: ~kuka_config (kuka_params_rt.yaml: centre line, scaling), ~operator_config
+(config/operator.yaml), ~seed (int: the trial's draw of the operator), ~sim_world,
+~markers_config, ~cad_config (the camera package's ground truth and CAD hole), ~rate (200 Hz),
+~start_delay (s after MAIN_LOOP).
 """
 
-import dataclasses
 import sys
+from pathlib import Path
 
 import numpy as np
+import rospkg
 import rospy
+import tf2_ros
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Int32, String
 
+from camera.chain import CadConfig, ChainError
+from camera.markers import MarkerConfig, MarkerConfigError
+from camera.sim_world import SimWorld, SimWorldError
 from experiments.operator import OperatorError, OperatorParams, SimulatedOperator
+from experiments.operator_params import CONFIG_FILE as OPERATOR_CONFIG
+from experiments.operator_params import OperatorConfig
 from kuka.config import CONFIG_FILE, ConfigError, load_config
 from kuka.setup_ros import SetupError, setupROS
 from teleop_msgs.msg import HapticState
@@ -31,14 +40,25 @@ from teleop_msgs.msg import HapticState
 BUTTON_1 = 1
 
 
+def true_hole():
+    """The simulated world's hole mouth (3,) in iiwa_link_0 [m]: what the person sees."""
+    config = Path(rospkg.RosPack().get_path("camera")) / "config"
+    world = SimWorld.load(
+        rospy.get_param("~sim_world", str(config / "sim_world.yaml")),
+        MarkerConfig.load(rospy.get_param("~markers_config", str(config / "markers.yaml"))),
+    )
+    cad = CadConfig.load(rospy.get_param("~cad_config", str(config / "cad.yaml")))
+    return world.ws_center(cad.cut_to_ws_mm)[:3, 3]
+
+
 def read_params():
     """All parameters, validated and logged once."""
-    fields = {f.name: f.default for f in dataclasses.fields(OperatorParams)}
-    values = {k: rospy.get_param(f"~{k}", v) for k, v in fields.items()}
-    values["seed"] = int(values["seed"])
-    for key in set(values) - {"seed"}:
-        values[key] = float(values[key])
-    params = OperatorParams(**values).validate()
+    seed = int(rospy.get_param("~seed", 0))
+    if seed < 0:
+        raise OperatorError(f"~seed = {seed}: must be >= 0")
+    config = OperatorConfig.load(rospy.get_param("~operator_config", str(OPERATOR_CONFIG)))
+    params = OperatorParams.draw(config, np.random.default_rng(seed))
+    hole = true_hole()
     rate = float(rospy.get_param("~rate", 200.0))
     if not 10.0 <= rate <= 1000.0:
         raise OperatorError(f"~rate = {rate}: allowed range [10, 1000] Hz")
@@ -46,27 +66,44 @@ def read_params():
     if not 0.0 <= delay <= 60.0:
         raise OperatorError(f"~start_delay = {delay}: allowed range [0, 60] s")
     config = load_config(rospy.get_param("~kuka_config", str(CONFIG_FILE)))
-    rospy.loginfo("sim_operator: %s, rate %.0f Hz, start delay %.1f s", params, rate, delay)
-    return params, rate, delay, config
+    rospy.loginfo(
+        "sim_operator: seed %d -> %s, true hole %s m, rate %.0f Hz, start delay %.1f s",
+        seed,
+        params,
+        np.round(hole, 5).tolist(),
+        rate,
+        delay,
+    )
+    return params, hole, rate, delay, config
 
 
 class SimOperatorNode:
-    def __init__(self, params, rate, delay, config):
-        self.params, self.rate, self.delay, self.config = params, rate, delay, config
+    def __init__(self, params, hole, rate, delay, config):
+        self.params, self.hole, self.rate, self.delay = params, hole, rate, delay
+        self.config = config
         self.state = None
-        self.handle = None  # (3,) handle position in sigma7_base [m], from /HapticDev/pose
+        self.tf_buffer = tf2_ros.Buffer()
+        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.hand_pub = rospy.Publisher("/HapticDev/sim_hand", PoseStamped, queue_size=1)
         self.button_pub = rospy.Publisher("/HapticDev/sim_buttons", Int32, queue_size=1)
         self.phase_pub = rospy.Publisher("/sim_operator/phase", String, queue_size=1, latch=True)
         rospy.Subscriber("/HapticDev/state", HapticState, self._on_state, queue_size=1)
-        rospy.Subscriber("/HapticDev/pose", PoseStamped, self._on_pose, queue_size=1)
 
     def _on_state(self, msg):
         self.state = msg
 
-    def _on_pose(self, msg):
-        p = msg.pose.position
-        self.handle = np.array([p.x, p.y, p.z])
+    def seen_tip(self):
+        """The robot's measured tool tip (3,) in iiwa_link_0 [m] from tf, None when unknown."""
+        try:
+            msg = self.tf_buffer.lookup_transform("iiwa_link_0", "tool_tip", rospy.Time(0))
+        except (
+            tf2_ros.LookupException,
+            tf2_ros.ExtrapolationException,
+            tf2_ros.ConnectivityException,
+        ):
+            return None
+        t = msg.transform.translation
+        return np.array([t.x, t.y, t.z])
 
     def _wait(self, what, predicate, timeout=600.0):
         deadline = rospy.Time.now() + rospy.Duration(timeout)
@@ -87,7 +124,13 @@ class SimOperatorNode:
         p = centre.pose.position
         teleop = setupROS(self.config, np.array([p.x, p.y, p.z]))
         mapping = teleop.mapping
-        op = SimulatedOperator(teleop.ws_center, mapping.anchor, mapping.tool_rotation, self.params)
+        op = SimulatedOperator(
+            self.hole,
+            mapping.anchor,
+            mapping.tool_rotation,
+            self.params,
+            hand_scale=mapping.scaling_factor,
+        )
         self._wait(
             "HOMING with the robot at home",
             lambda: self.state is not None
@@ -112,8 +155,7 @@ class SimOperatorNode:
             if op.phase(t) != phase:
                 phase = op.phase(t)
                 self._publish_phase(phase)
-            felt = None if self.handle is None else mapping.haptic_to_robot(self.handle)
-            target = mapping.robot_to_haptic(op.target(t, felt))
+            target = mapping.robot_to_haptic(op.target(t, self.seen_tip()))
             hand.header.stamp = rospy.Time.now()
             hand.pose.position.x, hand.pose.position.y, hand.pose.position.z = target
             self.hand_pub.publish(hand)
@@ -128,7 +170,16 @@ def main():
     try:
         node = SimOperatorNode(*read_params())
         node.run()
-    except (OperatorError, ConfigError, SetupError, TimeoutError, ValueError) as exc:
+    except (
+        OperatorError,
+        ConfigError,
+        SetupError,
+        SimWorldError,
+        MarkerConfigError,
+        ChainError,
+        TimeoutError,
+        ValueError,
+    ) as exc:
         rospy.logfatal("sim_operator: %s", exc)
         sys.exit(1)
 

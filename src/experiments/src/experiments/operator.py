@@ -1,144 +1,208 @@
-"""A simulated operator: the hand motion of a person drilling the target hole (thesis 7.1).
+"""A simulated operator: a person drilling the target hole through the views (thesis 7.1).
 
-The operator plans in the robot's work area (iiwa_link_0, metres), where the task is defined,
-and hands the simulated Sigma.7 a hand position in sigma7_base through the same mapping
-listener.py uses. The hand holds the handle through an impedance, so the operator feels the
-rendered forces, and yields to them as a person does: the descent aims with a lateral error
-larger than the guide's play (3 mm), the funnel catches the burr and pushes it into the guide's
-hole, and from the moment the burr passes the guide's hole (the tool tip below the guide's
-bottom face) the operator keeps the lateral position the guide gave the handle and drills
-straight down (``target(t, handle)``, the handle's tool-tip position in iiwa_link_0). Without
-haptic feedback there is no guide, so the aiming error stays in the hole.
+The operator sees the real scene only through the views (camera, rviz, CHAI3D): the hole as a
+visual estimate with its own error (``aim_sd`` per trial, a fresh ``reentry_sd`` at each
+re-entry) and the tool tip as the robot's measured tool tip, ``visual_delay`` old, refreshed at
+``view_rate`` with ``visual_noise`` per look. It plans the task in the robot's work area
+(iiwa_link_0, m) relative to the hole as it sees it, and corrects laterally: the difference
+between where it meant the tool to be and where it sees the tool moves the hand at
+``visual_gain`` per second, errors below ``deadband`` are ignored, and the hand never strays
+more than ``correction_limit`` from its plan. On top, the hand trembles (band-limited noise around
+``tremor_frequency``) and drifts slowly (below ``drift_cutoff``).
 
-Phases, as a person performs the task: MOVE_AWAY (from the home pose, 15 mm above the hole and
-so 5 mm under the guide with the burr in the guide's hole: first straight up along the hole
-axis through the guide's hole to the approach height, then sideways to a start point beside
-the hole), APPROACH (over the hole, with the aiming error), DESCEND (into the funnel and the
-guide's hole), DRILL (down to depth, slowly), WITHDRAW (back up, still where the guide put the
-burr, then to the start point), DONE.
+The output is the intended hand position as a tool-tip point (``target(t, seen_tip)``); the
+caller maps it into the handle space and holds the handle there through the simulated hand
+impedance (omni.sim_device), so rendered forces push the handle and the hand yields. The
+operator never reads the handle, the guide, the scene or the configuration: with the same
+seed and the same seen tool tips, its intended path is the same with haptic feedback on or off.
+
+Phases (PHASES): MOVE_AWAY (from the home pose straight up along the axis it started on, then
+to a start point beside the hole), APPROACH (over the aimed point, a pause to look), DESCEND
+(to the block top), DRILL (at the feed rate, in stages), CLEAR (thesis 7.1: the burr is
+withdrawn to clear the milled material, the person looks again and re-enters at a fresh
+estimate of the hole: without guidance the re-entry lands elsewhere), WITHDRAW, DONE.
 """
 
+from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
 
-PHASES = ("MOVE_AWAY", "APPROACH", "DESCEND", "DRILL", "WITHDRAW", "DONE")
+from experiments.operator_params import OperatorError, OperatorParams
+
+PHASES = ("MOVE_AWAY", "APPROACH", "DESCEND", "DRILL", "CLEAR", "WITHDRAW", "DONE")
+CORRECTING = ("APPROACH", "DESCEND", "DRILL", "CLEAR")
+NOISE_DT = 0.001  # [s] grid of the pre-drawn tremor and drift
+
+__all__ = ["PHASES", "OperatorError", "OperatorParams", "SimulatedOperator", "band_noise"]
 
 
-class OperatorError(ValueError):
-    """An operator parameter outside its allowed range."""
+def band_noise(rng, n, dt, low, high):
+    """(n, 3) Gaussian noise, unit RMS per axis, with its spectrum inside (low, high] Hz."""
+    m = 1 << int(np.ceil(np.log2(max(n, 2))))  # a power of two: a fast FFT
+    spectrum = np.fft.rfft(rng.standard_normal((m, 3)), axis=0)
+    f = np.fft.rfftfreq(m, dt)
+    spectrum[(f <= low) | (f > high)] = 0.0
+    x = np.fft.irfft(spectrum, m, axis=0)[:n]
+    sd = x.std(axis=0)
+    return x / np.where(sd > 0.0, sd, 1.0)
 
 
 @dataclass(frozen=True)
-class OperatorParams:
-    """Task geometry and behaviour; lengths in m (robot frame), speeds in m/s, time in s."""
+class Leg:
+    phase: str
+    t0: float
+    t1: float
+    a: np.ndarray  # (3,) start [m]
+    b: np.ndarray  # (3,) end [m]
 
-    approach_height: float = 0.035  # start point above the hole top
-    side_offset: float = 0.012  # start point beside the hole axis, along the tool y axis
-    aim_error: float = 0.003  # lateral aiming error of the descent, along the tool x axis
-    guide_height: float = 0.020  # the guide's bottom face above the hole top (scene.yaml)
-    depth: float = 0.008  # drilling depth below the hole top
-    speed: float = 0.010  # travel speed
-    drill_speed: float = 0.002  # feed rate while drilling
-    dwell: float = 0.5  # pause at the bottom and before the descent
-    tremor_amplitude: float = 0.0002  # physiological tremor, per axis
-    tremor_frequency: float = 9.0  # [Hz]
-    seed: int = 0
-
-    def validate(self):
-        ranges = {
-            "approach_height": (0.0, 0.1),
-            "side_offset": (0.0, 0.05),
-            "aim_error": (0.0, 0.01),
-            "guide_height": (0.0, 0.1),
-            "depth": (0.0, 0.05),
-            "speed": (1e-4, 0.1),
-            "drill_speed": (1e-4, 0.05),
-            "dwell": (0.0, 10.0),
-            "tremor_amplitude": (0.0, 0.002),
-            "tremor_frequency": (0.0, 30.0),
-        }
-        for key, (low, high) in ranges.items():
-            value = getattr(self, key)
-            if not (np.isfinite(value) and low <= value <= high):
-                raise OperatorError(f"{key} = {value}: allowed range [{low}, {high}]")
-        return self
+    def position(self, t):
+        s = 1.0 if self.t1 <= self.t0 else np.clip((t - self.t0) / (self.t1 - self.t0), 0, 1)
+        return self.a + s * (self.b - self.a)
 
 
 class SimulatedOperator:
-    """Time -> hand target. `hole_top` (3,) is the target hole's entry in iiwa_link_0 [m];
-    `start` (3,) the tool tip where the task begins (the home pose); `tool_rotation` (3, 3) the
-    tool axes in the base frame (kuka.mapping.HapticToToolMapping.tool_rotation)."""
+    """``hole_top`` (3,): the TRUE hole's entry in iiwa_link_0 [m] (what the person sees in the
+    scene); ``start`` (3,): the tool tip at the home pose; ``tool_rotation`` (3, 3): the tool
+    axes in the base frame (kuka.mapping.HapticToToolMapping.tool_rotation); ``params``: one
+    trial (OperatorParams.draw); ``hand_scale``: tool displacement per hand displacement (the
+    mapping's scaling_factor), applied to the tremor and drift given at the hand."""
 
-    def __init__(self, hole_top, start, tool_rotation, params=None):
-        self.params = (params or OperatorParams()).validate()
-        p = self.params
-        hole_top = np.asarray(hole_top, dtype=float)
-        x_tool, y_tool = np.asarray(tool_rotation)[:, 0], np.asarray(tool_rotation)[:, 1]
-        up = np.array([0.0, 0.0, 1.0])
-        start = np.asarray(start, dtype=float)
-        aim = hole_top + p.aim_error * x_tool
-        risen = np.array([start[0], start[1], hole_top[2] + p.approach_height])
-        beside = hole_top + p.approach_height * up + p.side_offset * y_tool
-        above = aim + p.approach_height * up
-        bottom = aim - p.depth * up
-        # (phase, target, speed or None for a dwell of `dwell` seconds at the target)
-        legs = [
-            ("MOVE_AWAY", risen, p.speed),  # up along the hole axis, through the guide's hole
-            ("MOVE_AWAY", beside, p.speed),
-            ("APPROACH", above, p.speed),
-            ("APPROACH", above, None),
-            ("DESCEND", aim, p.speed),
-            ("DRILL", bottom, p.drill_speed),
-            ("DRILL", bottom, None),
-            ("WITHDRAW", above, p.drill_speed),
-            ("WITHDRAW", beside, p.speed),
+    def __init__(self, hole_top, start, tool_rotation, params=None, hand_scale=1.0):
+        self.params = p = (params or OperatorParams()).validate()
+        if not (np.isfinite(hand_scale) and 0.0 < hand_scale <= 10.0):
+            raise OperatorError(f"hand_scale = {hand_scale}: allowed range (0, 10]")
+        self.hand_scale = float(hand_scale)
+        hole = np.asarray(hole_top, dtype=float).reshape(3)
+        start = np.asarray(start, dtype=float).reshape(3)
+        y_tool = np.asarray(tool_rotation, dtype=float)[:, 1]
+        rng = np.random.default_rng(p.seed)
+        self.hole = hole
+        self.aims = [hole[:2] + rng.normal(0.0, p.aim_sd, 2)]
+        self.aims += [
+            self.aims[0] + rng.normal(0.0, p.reentry_sd, 2) for _ in range(p.clear_cycles)
         ]
         self._legs = []
-        t, here = 0.0, start
-        for phase, target, speed in legs:
-            duration = p.dwell if speed is None else np.linalg.norm(target - here) / speed
-            self._legs.append((phase, t, t + duration, here, target))
-            t, here = t + duration, target
-        self.duration = t
-        self.bottom = bottom
-        self.aim = aim
-        self.guide_bottom = hole_top[2] + p.guide_height
-        self.held = None  # (3,) horizontal offset from the aim the guide gave, once caught
-        rng = np.random.default_rng(p.seed)
-        self._tremor_phase = rng.uniform(0.0, 2.0 * np.pi, 3)
+        self._rng_speed = rng
+        self._build(hole, start, y_tool)
+        self.duration = self._legs[-1].t1
+        n = int(np.ceil((self.duration + 2.0) / NOISE_DT)) + 1
+        tremor = band_noise(
+            rng,
+            n,
+            NOISE_DT,
+            p.tremor_frequency - p.tremor_bandwidth / 2,
+            p.tremor_frequency + p.tremor_bandwidth / 2,
+        )
+        drift = band_noise(rng, n, NOISE_DT, 0.0, p.drift_cutoff)
+        self.tremor = p.tremor_rms * tremor  # (n, 3) at the hand [m], on the NOISE_DT grid
+        self.drift = p.drift_rms * drift
+        self._noise = self.tremor + self.drift
+        frames = int(np.ceil((self.duration + 2.0) * p.view_rate)) + 1
+        self._look_noise = rng.normal(0.0, p.visual_noise, (frames, 2))
+        self._seen = deque()
+        self._t_last = None
+        self.correction = np.zeros(2)  # lateral offset (x, y) of the hand from its plan [m]
+
+    def _build(self, hole, start, y_tool):
+        p, up = self.params, np.array([0.0, 0.0, 1.0])
+        aim3 = [np.array([*a, hole[2]]) for a in self.aims]
+        depths = [p.depth * (k + 1) / (p.clear_cycles + 1) for k in range(p.clear_cycles + 1)]
+        beside = hole + p.approach_height * up + p.side_offset * y_tool
+        self._here, self._t = start, 0.0
+        self._go("MOVE_AWAY", [start[0], start[1], hole[2] + p.approach_height], p.speed)
+        self._go("MOVE_AWAY", beside, p.speed)
+        self._go("APPROACH", aim3[0] + p.approach_height * up, p.speed)
+        self._go("APPROACH", None, p.dwell)
+        self._go("DESCEND", aim3[0], p.speed)
+        for k, depth in enumerate(depths):
+            self._go("DRILL", aim3[k] - depth * up, p.feed)
+            if k < p.clear_cycles:
+                self._go("CLEAR", aim3[k] + p.clear_height * up, p.speed)
+                self._go("CLEAR", None, p.dwell)
+                self._go("CLEAR", aim3[k + 1] + p.clear_height * up, p.speed)
+                self._go("CLEAR", aim3[k + 1], p.speed)
+        self._go("DRILL", None, p.dwell)
+        self._go("WITHDRAW", aim3[-1] + p.approach_height * up, p.speed)
+        self._go("WITHDRAW", beside, p.speed)
+        self.bottom = aim3[-1] - p.depth * up
+
+    def _go(self, phase, target, speed_or_dwell):
+        """Append a leg: to `target` at the speed (varied per leg), or a pause (target None)."""
+        if target is None:
+            target, duration = self._here, speed_or_dwell
+        else:
+            target = np.asarray(target, dtype=float)
+            factor = np.exp(self._rng_speed.normal(0.0, self.params.leg_speed_sd_log))
+            duration = np.linalg.norm(target - self._here) / (speed_or_dwell * factor)
+        self._legs.append(Leg(phase, self._t, self._t + duration, self._here, target))
+        self._here, self._t = target, self._t + duration
+
+    def _leg(self, t):
+        for leg in self._legs:
+            if t < leg.t1:
+                return leg
+        return None
 
     def phase(self, t):
-        """Name of the phase at time t [s] since the task started."""
-        for phase, t0, t1, _, _ in self._legs:
-            if t < t1 or (t1 == t0 and t <= t1):
-                return phase if t >= t0 else self._legs[0][0]
-        return "DONE"
+        """Name of the phase at time t [s] since the task started (PHASES)."""
+        leg = self._leg(t)
+        return "DONE" if leg is None else leg.phase
 
-    def target(self, t, handle=None):
-        """Hand target (3,) in iiwa_link_0 [m] at time t [s], tremor included.
-
-        ``handle`` (3,) [m, iiwa_link_0]: the tool tip the handle currently maps to (None: the
-        operator ignores what they feel). The first time it is below the guide's bottom face
-        while descending or drilling, the operator adopts its lateral position and keeps it
-        until back above the hole, then returns to the plan over the last leg.
-        """
-        phase = self.phase(t)
-        if handle is not None and self.held is None and phase in ("DESCEND", "DRILL"):
-            handle = np.asarray(handle, dtype=float)
-            if handle[2] < self.guide_bottom:
-                self.held = np.array([*(handle - self.aim)[:2], 0.0])
-        position, weight = self._legs[-1][4], 0.0
-        for i, (_, t0, t1, a, b) in enumerate(self._legs):
-            if t < t1:
-                s = 0.0 if t1 <= t0 else np.clip((t - t0) / (t1 - t0), 0.0, 1.0)
-                position = a + s * (b - a)
-                weight = 1.0 - s if i == len(self._legs) - 1 else 1.0
-                break
-        if self.held is not None:
-            position = position + weight * self.held
+    def _perceived(self, t):
+        """(time of the frame, the tool tip (2,) x, y as seen in it): the frame shown
+        ``visual_delay`` ago, with the noise of that look; None before the first frame."""
         p = self.params
-        tremor = p.tremor_amplitude * np.sin(
-            2 * np.pi * p.tremor_frequency * t + self._tremor_phase
-        )
-        return position + (tremor if t < self.duration else 0.0)
+        frame = int(np.floor((t - p.visual_delay) * p.view_rate))
+        if frame < 0:
+            return None
+        t_frame = frame / p.view_rate
+        while len(self._seen) > 1 and self._seen[1][0] <= t_frame:
+            self._seen.popleft()
+        if not self._seen or self._seen[0][0] > t_frame:
+            return None
+        noise = self._look_noise[min(frame, len(self._look_noise) - 1)]
+        return t_frame, self._seen[0][1][:2] + noise
+
+    def plan(self, t):
+        """The planned tool tip (3,) at time t, before correction, tremor and drift."""
+        leg = self._leg(t)
+        return self._legs[-1].b if leg is None else leg.position(t)
+
+    def hand_noise(self, t):
+        """Tremor plus drift (3,) at the hand [m] at time t (linear on the NOISE_DT grid)."""
+        x = min(max(t, 0.0) / NOISE_DT, len(self.tremor) - 1.0)
+        i = min(int(x), len(self.tremor) - 2)
+        s = x - i
+        return (1.0 - s) * self._noise[i] + s * self._noise[i + 1]
+
+    def target(self, t, seen_tip=None):
+        """Intended hand position (3,) as a tool-tip point in iiwa_link_0 [m] at time t [s].
+
+        ``seen_tip`` (3,) [m]: the robot's measured tool tip now (what the views show; the
+        operator's delay and noise are applied here); None: nothing new is seen. Call with
+        non-decreasing t: the correction integrates over the calls.
+        """
+        t = float(t)
+        if self._t_last is not None and t < self._t_last:
+            raise OperatorError(f"t = {t}: earlier than the last call ({self._t_last})")
+        dt = 0.0 if self._t_last is None else t - self._t_last
+        self._t_last = t
+        if seen_tip is not None:
+            self._seen.append((t, np.asarray(seen_tip, dtype=float).reshape(3)))
+        leg = self._leg(t)
+        p = self.params
+        if leg is not None and leg.phase in CORRECTING and dt > 0.0:
+            look = self._perceived(t)
+            if look is not None:
+                # where the tool should have been in that frame (relative to the hole as the
+                # person sees it) minus where it was seen
+                error = self.plan(look[0])[:2] - look[1]
+                size = np.hypot(*error)
+                if size > p.deadband:
+                    self.correction += p.visual_gain * (1.0 - p.deadband / size) * error * dt
+                size = np.hypot(*self.correction)
+                if size > p.correction_limit:
+                    self.correction *= p.correction_limit / size
+        plan = self._legs[-1].b if leg is None else leg.position(t)
+        return plan + np.array([*self.correction, 0.0]) + self.hand_scale * self.hand_noise(t)

@@ -1,136 +1,184 @@
-"""The simulated operator's plan: phases in order, the aiming error, depth, tremor bounds."""
+"""The simulated operator: its statistics match operator.yaml, its plan follows the task, its
+correction is visual only (no scene, no configuration), its intended path depends only on the
+seed and on what it sees."""
 
-import importlib.util
+import ast
+import inspect
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+import experiments.operator as operator_module
 from experiments.operator import PHASES, OperatorError, OperatorParams, SimulatedOperator
+from experiments.operator_params import OperatorConfig
 from kuka.mapping import HapticToToolMapping
 
 HOLE = np.array([0.655, -0.226, 0.0889])
 MAPPING = HapticToToolMapping([0.95, -0.31, 0.0], HOLE + [0, 0, 0.015], 0.8)
+CONFIG = OperatorConfig.load()
+QUIET = {"tremor_rms": 0.0, "drift_rms": 0.0, "visual_noise": 0.0, "leg_speed_sd_log": 0.0}
 
 
-def make(**kw):
-    return SimulatedOperator(HOLE, MAPPING.anchor, MAPPING.tool_rotation, OperatorParams(**kw))
+def make(seed=0, scale=1.0, **kw):
+    params = OperatorParams.nominal(CONFIG, seed=seed).replace(**kw)
+    return SimulatedOperator(HOLE, MAPPING.anchor, MAPPING.tool_rotation, params, scale)
 
 
-def test_phases_come_in_the_task_order_and_end_done():
-    op = make(tremor_amplitude=0.0)
+def run_open_loop(op, dt=0.002, lag=None):
+    """Targets over the whole task with the tool tip seen where it was asked to be, or
+    ``lag(t)`` (3,) metres off; returns times and targets (N, 3)."""
+    times = np.arange(0.0, op.duration + 0.5, dt)
+    seen, out = None, []
+    for t in times:
+        x = op.target(t, seen)
+        out.append(x)
+        seen = x if lag is None else x + lag(t)
+    return times, np.array(out)
+
+
+def test_the_operator_module_knows_no_scene_no_configuration_no_ros():
+    tree = ast.parse(Path(inspect.getsourcefile(operator_module)).read_text())
+    imported = {
+        (n.module if isinstance(n, ast.ImportFrom) else a.name).split(".")[0]
+        for n in ast.walk(tree)
+        if isinstance(n, ast.Import | ast.ImportFrom)
+        for a in n.names
+    }
+    assert imported <= {"collections", "dataclasses", "numpy", "experiments"}
+    names = set(inspect.signature(SimulatedOperator).parameters)
+    assert names == {"hole_top", "start", "tool_rotation", "params", "hand_scale"}
+    op = SimulatedOperator(HOLE, MAPPING.anchor, MAPPING.tool_rotation)  # no scene, no config
+    assert np.all(np.isfinite(op.target(0.0)))
+
+
+def test_phases_come_in_the_task_order_with_one_clear_per_cycle_and_end_done():
+    op = make(clear_cycles=2)
     seen = []
     for t in np.arange(0.0, op.duration + 1.0, 0.01):
         name = op.phase(t)
         if not seen or seen[-1] != name:
             seen.append(name)
-    assert seen == list(PHASES)
+    assert seen == [*PHASES[:4], "CLEAR", "DRILL", "CLEAR", "DRILL", *PHASES[5:]]
 
 
-def test_deepest_point_is_depth_below_the_hole_off_axis_by_the_aiming_error():
-    op = make(tremor_amplitude=0.0, aim_error=0.002, depth=0.01)
-    times = np.arange(0.0, op.duration, 0.005)
-    points = np.array([op.target(t) for t in times])
-    deepest = points[np.argmin(points[:, 2])]
-    assert deepest[2] == pytest.approx(HOLE[2] - 0.01, abs=1e-9)
-    lateral = np.linalg.norm((deepest - HOLE)[:2])
-    assert lateral == pytest.approx(0.002, abs=1e-9)
+def test_the_plan_drills_to_depth_below_the_aimed_point_and_ends_beside_the_hole():
+    op = make(**QUIET)
+    _, x = run_open_loop(op)
+    deepest = x[np.argmin(x[:, 2])]
+    assert deepest[2] == pytest.approx(HOLE[2] - op.params.depth, abs=2e-5)
+    np.testing.assert_allclose(deepest[:2], op.aims[-1], atol=2e-4)
+    np.testing.assert_allclose(x[0], MAPPING.anchor, atol=1e-12)
+    assert x[-1][2] == pytest.approx(HOLE[2] + op.params.approach_height, abs=1e-4)
 
 
-def test_starts_at_home_and_ends_beside_the_hole():
-    op = make(tremor_amplitude=0.0)
-    np.testing.assert_allclose(op.target(0.0), MAPPING.anchor)
-    end = op.target(op.duration + 5.0)
-    assert end[2] == pytest.approx(HOLE[2] + 0.035)
+def test_aiming_and_reentry_errors_have_the_configured_sd_over_many_seeds():
+    bias, reentry = [], []
+    for seed in range(600):
+        op = SimulatedOperator(HOLE, MAPPING.anchor, MAPPING.tool_rotation, make(seed).params)
+        bias.append(op.aims[0] - HOLE[:2])
+        reentry += [a - op.aims[0] for a in op.aims[1:]]
+    p = OperatorParams.nominal(CONFIG)
+    assert np.std(bias, axis=0) == pytest.approx([p.aim_sd] * 2, rel=0.1)
+    assert np.abs(np.mean(bias, axis=0)).max() < 4 * p.aim_sd / np.sqrt(600)
+    assert np.std(reentry, axis=0) == pytest.approx([p.reentry_sd] * 2, rel=0.1)
 
 
-def test_tremor_stays_within_its_amplitude():
-    still, shaky = make(tremor_amplitude=0.0), make(tremor_amplitude=0.0003)
-    diffs = [np.abs(shaky.target(t) - still.target(t)).max() for t in np.linspace(0, 5, 500)]
-    assert 0.0002 < max(diffs) <= 0.0003
+def test_draws_follow_the_yaml_distributions():
+    rng = np.random.default_rng(7)
+    draws = [OperatorParams.draw(CONFIG, rng) for _ in range(3000)]
+    speed = np.array([d.speed for d in draws])
+    e = CONFIG.entries["speed"]
+    assert np.exp(np.mean(np.log(speed))) == pytest.approx(e["median"], rel=0.03)
+    assert np.std(np.log(speed)) == pytest.approx(e["sd_log"], rel=0.08)
+    f = np.array([d.tremor_frequency for d in draws])
+    assert f.min() >= 9.0 and f.max() <= 11.0 and np.mean(f) == pytest.approx(10.0, abs=0.05)
+    cycles = np.bincount([d.clear_cycles for d in draws])
+    assert cycles[0] == 0 and len(cycles) == 4 and cycles[1:].min() > 900  # 1..3, uniform
+    delay = np.array([d.visual_delay for d in draws])
+    e = CONFIG.entries["visual_delay"]
+    assert np.mean(delay) == pytest.approx(e["mean"], abs=0.003)
+    assert delay.min() >= e["low"] and delay.max() <= e["high"]
+    assert len({d.seed for d in draws}) == 3000
 
 
-@pytest.mark.parametrize(("key", "value"), [("speed", 0.0), ("depth", np.nan), ("aim_error", 1.0)])
+def test_tremor_has_the_configured_rms_and_its_power_in_8_to_12_hz():
+    op = make(seed=3, drift_rms=0.0)
+    x = op.tremor
+    rms = op.params.tremor_rms
+    assert np.sqrt(np.mean(x**2, axis=0)) == pytest.approx([rms] * 3, rel=0.02)
+    power = np.abs(np.fft.rfft(x, axis=0)) ** 2
+    f = np.fft.rfftfreq(len(x), 0.001)
+    band = (f >= 8.0) & (f <= 12.0)
+    assert power[band].sum() / power.sum() > 0.99
+    peak = f[np.argmax(power.sum(axis=1))]
+    assert abs(peak - op.params.tremor_frequency) <= op.params.tremor_bandwidth / 2
+
+
+def test_tremor_reaches_the_tool_scaled_by_the_mapping():
+    still = make(seed=5, tremor_rms=0.0, drift_rms=0.0, visual_noise=0.0)
+    shaky = make(seed=5, scale=0.8, drift_rms=0.0, visual_noise=0.0)
+    times = np.arange(0.0, 5.0, 0.001)
+    diff = np.array([shaky.target(t) - still.target(t) for t in times])
+    assert np.sqrt(np.mean(diff**2)) == pytest.approx(0.8 * shaky.params.tremor_rms, rel=0.1)
+
+
+def test_visual_correction_removes_a_seen_offset_with_its_delay_and_gain():
+    """During the pause over the hole the robot's tool tip jumps 1 mm off where the hand asks:
+    nothing happens for the visual delay, then the hand moves to cancel it at the gain's rate."""
+    op = make(**QUIET, dwell=6.0, deadband=0.0)
+    pause = next(leg for leg in op._legs if leg.phase == "APPROACH" and leg.a is leg.b)
+    t_step = pause.t0 + 1.0
+    offset = np.array([0.001, 0.0, 0.0])
+    times, x = run_open_loop(op, dt=0.001, lag=lambda t: offset * (t >= t_step))
+    p = op.params
+    react = t_step + p.visual_delay
+    before = (times > pause.t0 + 0.5) & (times < react - 1.0 / p.view_rate)
+    assert np.abs(x[before][:, :2] - op.aims[0]).max() < 2e-5  # nothing yet (1 ms seen lag)
+    # until the correction itself is seen (one more delay) the hand moves at gain x offset
+    i = np.searchsorted(times, react + p.visual_delay)
+    ramp = p.visual_gain * p.visual_delay * offset[0]
+    assert op.aims[0][0] - x[i][0] == pytest.approx(
+        ramp, abs=1.5 * p.visual_gain * 1e-3 / p.view_rate
+    )
+    i = np.searchsorted(times, pause.t1)
+    np.testing.assert_allclose(x[i][:2] + offset[:2], op.aims[0], atol=5e-5)  # cancelled
+
+
+def test_the_correction_never_exceeds_its_limit():
+    op = make(**QUIET, correction_limit=0.002)
+    _, x = run_open_loop(op, lag=lambda t: np.array([0.01, 0.0, 0.0]))  # 10 mm: too far
+    assert np.hypot(*op.correction) == pytest.approx(0.002)
+
+
+def test_same_seed_and_same_seen_tips_give_the_same_intended_path():
+    a, b = make(seed=11), make(seed=11)
+    rng = np.random.default_rng(0)
+    for t in np.arange(0.0, a.duration, 0.003):
+        seen = HOLE + rng.normal(0, 0.001, 3)
+        np.testing.assert_array_equal(a.target(t, seen), b.target(t, seen))
+    assert not np.array_equal(make(seed=12).aims[0], a.aims[0])
+
+
+def test_time_must_not_go_back():
+    op = make()
+    op.target(1.0)
+    with pytest.raises(OperatorError, match="earlier"):
+        op.target(0.5)
+
+
+@pytest.mark.parametrize(("key", "value"), [("speed", 0.0), ("depth", np.nan), ("aim_sd", 1.0)])
 def test_bad_parameters_name_themselves(key, value):
     with pytest.raises(OperatorError, match=key):
         make(**{key: value})
 
 
-def test_move_away_first_rises_along_the_hole_axis_through_the_guide():
-    op = make(tremor_amplitude=0.0)
-    for t in np.linspace(0.0, op.duration, 2000):
-        p = op.target(t)
-        if p[2] < HOLE[2] + 0.020 + 0.003 and op.phase(t) == "MOVE_AWAY":  # under the funnel
-            assert np.hypot(*(p - HOLE)[:2]) < 1e-9  # on the axis, in the guide's hole
-
-
-def test_the_operator_keeps_the_lateral_position_the_guide_gave_once_through_its_hole():
-    op = make(tremor_amplitude=0.0, aim_error=0.003)
-    t_drill = next(t for t in np.arange(0, op.duration, 0.01) if op.phase(t) == "DRILL")
-    given = HOLE + [0.0001, 0.0002, 0.019]  # the handle as the guide left it, below its bottom
-    op.target(t_drill - 0.5, given + [0, 0, 0.01])  # still above the guide's bottom face
-    assert op.held is None
-    op.target(t_drill, given)
-    later = op.target(t_drill + 1.0, given)
-    np.testing.assert_allclose(later[:2], given[:2], atol=1e-12)  # straight down from there
-    assert later[2] < op.target(t_drill)[2]
-    # back at the start point beside the hole at the end: the held offset has faded out
-    end = op.target(op.duration + 1.0)
-    assert np.hypot(*(end - HOLE)[:2]) == pytest.approx(op.params.side_offset)
-
-
-def omni_test_scene():
-    """The omni unit tests' thesis scene (src/omni/test/unit/conftest.py), loaded by path: a
-    second module named ``conftest`` would shadow this package's own."""
-    path = Path(__file__).resolve().parents[3] / "omni" / "test" / "unit" / "conftest.py"
-    spec = importlib.util.spec_from_file_location("omni_unit_scene", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.Scene
-
-
-def drill_task(feedback):
-    """Operator + hand impedance + SimulatedSigma7 + HapticController with the full scene (burr
-    model) at 1 kHz, in-process. Returns the deepest tool tip (3,) in iiwa_link_0 [m]."""
-    Scene = omni_test_scene()
-
-    from omni.controller import HapticController
-    from omni.device import SIGMA7
-    from omni.sim_device import SimulatedSigma7
-    from omni.state_machine import MAIN_LOOP
-
-    world = Scene()
-    mapping = world.mapping
-    op = SimulatedOperator(
-        HOLE,
-        mapping.anchor,
-        mapping.tool_rotation,
-        OperatorParams(speed=0.04, drill_speed=0.01, dwell=0.1, aim_error=0.003),
-    )
-    device = SimulatedSigma7(dt=0.001)
-    device.open()
-    controller = HapticController(world.scene, SIGMA7, feedback=feedback)
-    controller.machine.state = MAIN_LOOP
-    world.scene.reset(device.get_position())
-    deepest = mapping.anchor
-    for i in range(int((op.duration + 0.5) * 1000)):
-        tip = mapping.haptic_to_robot(device.get_position())
-        device.set_hand_position(mapping.robot_to_haptic(op.target(i * 0.001, tip)))
-        f = controller.step(device.get_position(), device.get_linear_velocity(), [False])
-        device.set_force_and_torque(f)
-        if tip[2] < deepest[2]:
-            deepest = tip
-    assert op.phase(op.duration + 0.1) == "DONE"
-    return deepest, op
-
-
-def test_with_feedback_the_guide_puts_the_burr_on_the_hole_axis_at_depth():
-    deepest, op = drill_task(feedback=True)
-    assert np.hypot(*(deepest - HOLE)[:2]) < 0.0005  # the burr model's 0.3 mm play + contact
-    assert deepest[2] == pytest.approx(HOLE[2] - op.params.depth, abs=5e-4)
-
-
-def test_without_feedback_the_aiming_error_stays_in_the_hole():
-    deepest, op = drill_task(feedback=False)
-    assert np.hypot(*(deepest - HOLE)[:2]) > 0.002  # about the 3 mm aiming error
-    assert deepest[2] == pytest.approx(HOLE[2] - op.params.depth, abs=5e-4)
+def test_a_config_entry_without_a_source_is_refused():
+    d = {k: dict(v) for k, v in CONFIG.entries.items()}
+    del d["tremor_rms"]["source"]
+    with pytest.raises(OperatorError, match="tremor_rms.*source"):
+        OperatorConfig.from_dict(d)
+    d = {k: dict(v) for k, v in CONFIG.entries.items()}
+    del d["feed"]
+    with pytest.raises(OperatorError, match="feed"):
+        OperatorConfig.from_dict(d)
