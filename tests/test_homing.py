@@ -4,7 +4,7 @@
 Homing: the tool tip goes 15 mm above the workspace centre while the handle is held at the
 haptic origin (HOMING). tf: every transform of Appendix A is connected to iiwa_link_0.
 CAD mode: /kuka/ws_center is the CAD chain, off the sim world's true hole by exactly the
-error the sim world sets.
+error the sim world sets (none in the nominal world).
 """
 
 import unittest
@@ -112,7 +112,7 @@ class HomingTest(unittest.TestCase):
         self.assertAlmostEqual(
             np.linalg.norm(centre - truth), np.linalg.norm(expected[:3, 3] - truth), places=6
         )
-        self.assertGreater(np.linalg.norm(centre - truth), 5e-3)
+        self.assertLess(np.linalg.norm(centre - truth), 1e-4)  # the nominal world is CAD's
 
 
 if __name__ == "__main__":

@@ -7,8 +7,10 @@
 #   the Appendix A matrix, 58.01 mm in the sentence below it and 58.1 mm in the Appendix D.2
 #   matrix "imposed in computation.cpp": 58.1 is used (two of three mentions agree to 0.1 mm,
 #   and D.2 is the value the code used).
-# r_axis_deg: R_axis, a rotation about z between qr_divot and qr_divot_corrected. The thesis's
-#   printed matrix [[cos4, sin4], [sin4, cos4]] is no rotation; -4 keeps its first row.
+# r_axis_deg: R_axis, the correction of the camera's systematic 4 deg error (Appendix A), applied
+#   in camera mode only (CAD mode: identity). The printed [[cos4, sin4], [sin4, cos4]] is no
+#   rotation; -4 turns the thesis's measured T_DIVOT^CUT toward CAD's x axis and keeps the
+#   printed first row (docs/camera.md, "R_axis").
 divot_to_cut_mm: [65.0, 0.0, 0.0]
 cut_to_ws_mm: [58.1, 0.05, 0.0]
 r_axis_deg: -4.0

@@ -27,7 +27,15 @@
     <param name="blur_sigma" value="$(arg blur_sigma)"/>
   </node>
 
+  <!-- sim: the Acusense's perspective error (sim world's camera.detection) is applied to the
+       measured relative pose between RGB_reader and computation (sim_camera_error.py) -->
+  <node if="$(eval driver == 'sim')" pkg="camera" type="sim_camera_error.py" name="sim_camera_error" output="screen" required="true">
+    <param name="markers_config" value="$(arg markers_config)"/>
+    <param name="sim_world" value="$(arg sim_world)"/>
+  </node>
+
   <node pkg="camera" type="RGB_reader.py" name="RGB_reader" output="screen" required="true">
+    <remap if="$(eval driver == 'sim')" from="/camera/relative_pose" to="/camera/relative_pose_ideal"/>
     <remap from="image" to="$(arg rgb_image)"/>
     <remap from="camera_info" to="$(arg rgb_info)"/>
     <param name="markers_config" value="$(arg markers_config)"/>

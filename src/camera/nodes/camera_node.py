@@ -89,7 +89,8 @@ class SimCamera:
                 5.0, f"camera_node: no tf {self.p['world_frame']} -> {frame}: {e}"
             )
             return None
-        return conversions.transform_msg_to_matrix(msg)
+        # the true camera mount (sim world) relative to the nominal one of the tf tree
+        return conversions.transform_msg_to_matrix(msg) @ self.world.T_mount_error
 
     def _clean(self, key, T, render):
         old = self.cache.get(key)

@@ -44,12 +44,13 @@ class WsCenterTest(unittest.TestCase):
         if self.mode == "camera":
             self.assertLess(error, 0.5e-3, f"camera mode {p} vs truth {self.truth}")
         else:
-            # CAD mode is off by what the sim world sets: its blocks are not where CAD says.
+            # CAD mode is the CAD chain; the nominal sim world puts the blocks where CAD says
+            # (per-trial worlds with errors: experiments.world_model).
             cad = mm_to_m(compute_chain(read_matrix(CONFIG / "kukaTqr.csv"), self.cad).T_kuka_ws)[
                 :3, 3
             ]
             np.testing.assert_allclose(p, cad, atol=1e-6)
-            self.assertGreater(error, 0.01)
+            self.assertLess(error, 1e-4)
         # KukaTWS.csv holds the same pose in mm.
         np.testing.assert_allclose(read_matrix(self.output_csv)[:3, 3] / 1000.0, p, atol=1e-5)
 

@@ -4,10 +4,16 @@ Frames: qr_divot (T_KUKA^DIVOT, from the fixed-point calibration), qr_divot_corr
 divot marker as the camera sees it: qr_divot turned by R_axis), qr_cut (the work-block marker),
 ws_center (the target hole). All matrices (4, 4) in mm, as the thesis's files give them.
 
-R_axis: the thesis prints [[cos4, sin4], [sin4, cos4]], which is not a rotation (det =
-cos^2 - sin^2). It is read here as a proper rotation about z by `r_axis_deg`; the shipped value
--4 deg keeps the printed first row (cos4, sin4) and takes the missing minus sign at (1, 0):
-Rz(-4 deg) = [[cos4, sin4], [-sin4, cos4]] (see docs/camera.md).
+R_axis applies in camera mode only: Appendix A introduces it as the correction of "a systematic
+error since the Acusense camera is strongly influenced by the perspective" found in "the
+transformation matrix obtained using the Acusense camera data", valid "only if the relative
+position between the two QR code and the Kuka pose used to the calibration remain constant";
+the CAD matrix involves no camera, so CAD mode uses the identity. The thesis prints
+[[cos4, sin4], [sin4, cos4]], which is not a rotation (det = cos^2 - sin^2); it is read as a
+proper rotation about z by `r_axis_deg`. Its sign: a correction must turn the camera's
+measurement toward the CAD one, and the thesis's measured T_DIVOT^CUT points (56.96, 15.09),
++14.8 deg from CAD's x axis, so the correction is negative: Rz(-4 deg) = [[cos4, sin4],
+[-sin4, cos4]], which also keeps the printed first row (see docs/camera.md).
 
 The thesis's setupROS adds the tool length (249.7 mm) to z because it commanded the flange; here
 every target is a tool-tip pose, so nothing is added.
@@ -76,13 +82,15 @@ class Chain:
 
 
 def compute_chain(T_kuka_divot, cad, T_divot_cut=None):
-    """Chain of Appendix A (mm). T_divot_cut None: CAD mode (cad.divot_to_cut_mm, no rotation);
-    else camera mode with the measured pose (4, 4, mm) of qr_cut in qr_divot_corrected."""
-    if T_divot_cut is None:
+    """Chain of Appendix A (mm). T_divot_cut None: CAD mode (cad.divot_to_cut_mm, no rotation,
+    R_axis the identity); else camera mode with the measured pose (4, 4, mm) of qr_cut in the
+    divot marker as the camera saw it, corrected by R_axis."""
+    camera = T_divot_cut is not None
+    if not camera:
         T_divot_cut = make_transform(t=cad.divot_to_cut_mm)
     return Chain(
         T_kuka_divot=np.asarray(T_kuka_divot, dtype=float),
-        R_axis=make_transform(rot_z(cad.r_axis)),
+        R_axis=make_transform(rot_z(cad.r_axis if camera else 0.0)),
         T_divot_cut=np.asarray(T_divot_cut, dtype=float),
         T_cut_ws=make_transform(t=cad.cut_to_ws_mm),
     )

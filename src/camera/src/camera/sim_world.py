@@ -1,9 +1,13 @@
 """The simulated Appendix D scene (config/sim_world.yaml): two blocks with their markers.
 
 Ground truth, in iiwa_link_0: the divot block's frame qr_divot (what the fixed-point calibration
-measures), its printed marker turned by marker_yaw_deg on it (qr_divot_corrected: what R_axis
-models), and the work-block marker (qr_cut) at a pose in the divot marker's frame that differs
-from CAD's 65 mm, as the real blocks did. The YAML is in mm and degrees; SimWorld holds metres.
+measures), its printed marker turned by marker_yaw_deg on it, and the work-block marker (qr_cut)
+at a pose in the divot marker's frame. Optional, for worlds with modelled errors
+(experiments.world_model draws them per trial): ``marker_scale`` per block (the printed
+marker's size over its nominal one), and ``camera``: the true camera mount relative to the
+nominal one the tf tree (URDF) uses (``mount_xyz_mm``, ``mount_rpy_deg``: camera_node renders
+from nominal @ T_mount_error) and the camera's detection bias (camera.detection_bias). The YAML
+is in mm and degrees; SimWorld holds metres.
 """
 
 from dataclasses import dataclass
@@ -11,9 +15,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from camera.chain import mm_to_m
+from camera.detection_bias import DetectionBias
 from camera.markers import marker_bits, marker_texture
 from camera.sim_render import Scene, TexturedPlane
-from camera.transforms import make_transform, rot_z
+from camera.transforms import make_transform, rot_x, rot_z
 from camera.yaml_files import read_yaml
 
 
@@ -28,6 +33,19 @@ KEYS = {
     "divot_block": ("xyz_mm", "yaw_deg", "marker_yaw_deg", "top_mm", "rgb"),
     "work_block": ("marker_xyz_mm", "marker_yaw_deg", "top_mm", "rgb"),
 }
+OPTIONAL = {"camera": ("mount_xyz_mm", "mount_rpy_deg", *DetectionBias.KEYS)}
+BLOCK_OPTIONAL = ("marker_scale",)
+
+
+def rot_y(angle):
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def rpy_matrix(rpy_rad):
+    """URDF roll-pitch-yaw (fixed axes x, y, z) -> (3, 3)."""
+    r, p, y = rpy_rad
+    return rot_z(y) @ rot_y(p) @ rot_x(r)
 
 
 def _vector(d, key, n, source):
@@ -37,11 +55,21 @@ def _vector(d, key, n, source):
     return v
 
 
-def _section(d, key, source):
+def _section(d, key, source, optional=BLOCK_OPTIONAL):
     sec = d.get(key)
-    if not isinstance(sec, dict) or sorted(sec) != sorted(KEYS[key]):
-        raise SimWorldError(f"{source}: {key} needs exactly the keys {list(KEYS[key])}")
+    keys = KEYS.get(key, OPTIONAL.get(key, ()))
+    if not isinstance(sec, dict) or not set(keys) <= set(sec) <= {*keys, *optional}:
+        raise SimWorldError(
+            f"{source}: {key} needs exactly the keys {list(keys)} (optional {list(optional)})"
+        )
     return sec
+
+
+def _scale(sec, name, source):
+    scale = float(sec.get("marker_scale", 1.0))
+    if not (np.isfinite(scale) and 0.9 <= scale <= 1.1):
+        raise SimWorldError(f"{source}: {name}.marker_scale = {scale}: allowed range [0.9, 1.1]")
+    return scale
 
 
 @dataclass
@@ -52,6 +80,8 @@ class SimWorld:
     T_world_divot_marker: np.ndarray  # qr_divot_corrected (the printed divot marker)
     T_world_work_marker: np.ndarray  # qr_cut
     scene: Scene
+    T_mount_error: np.ndarray = None  # (4, 4, m): true camera frame in the nominal one
+    detection: DetectionBias = None  # the camera's marker detection bias (None: ideal)
 
     @property
     def T_divot_marker_work_marker(self):
@@ -64,8 +94,10 @@ class SimWorld:
 
     @classmethod
     def from_dict(cls, d, markers, source="sim world"):
-        if not isinstance(d, dict) or sorted(d) != sorted(KEYS):
-            raise SimWorldError(f"{source}: expected exactly the keys {sorted(KEYS)}")
+        if not isinstance(d, dict) or not set(KEYS) <= set(d) <= {*KEYS, *OPTIONAL}:
+            raise SimWorldError(
+                f"{source}: expected exactly the keys {sorted(KEYS)} (optional {list(OPTIONAL)})"
+            )
         div, work = _section(d, "divot_block", source), _section(d, "work_block", source)
         T_div = mm_to_m(
             make_transform(
@@ -97,7 +129,7 @@ class SimWorld:
                 )
             )
             # The marker texture has a one-cell white quiet zone around the black square.
-            side = markers.sides[marker_id]
+            side = markers.sides[marker_id] * _scale(sec, f"{name}_block", source)
             cells = marker_bits(markers.dictionary)
             grey = marker_texture(markers.dictionary, marker_id, px_per_cell=64, quiet_cells=1)
             full = side * (cells + 2) / cells
@@ -115,7 +147,18 @@ class SimWorld:
             raise SimWorldError(
                 f"{source}: ground_z_mm = {d['ground_z_mm']}: must be below the block tops"
             )
-        return cls(T_div, T_dm, T_wm, scene)
+        T_mount, detection = np.eye(4), None
+        if "camera" in d:
+            cam = _section(d, "camera", source, optional=())
+            rpy = np.radians(_vector(cam, "mount_rpy_deg", 3, source))
+            T_mount = make_transform(rpy_matrix(rpy), _vector(cam, "mount_xyz_mm", 3, source) / 1e3)
+            try:
+                detection = DetectionBias.from_dict(
+                    {k: cam[k] for k in DetectionBias.KEYS}, f"{source}: camera"
+                )
+            except (KeyError, ValueError) as e:
+                raise SimWorldError(f"{source}: camera: {e}") from e
+        return cls(T_div, T_dm, T_wm, scene, T_mount, detection)
 
     @classmethod
     def load(cls, path, markers):

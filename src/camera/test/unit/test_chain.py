@@ -13,18 +13,15 @@ from camera.transforms import make_transform, rot_z
 CONFIG = Path(__file__).resolve().parents[2] / "config"
 
 
-def test_cad_mode_by_hand():
+def test_cad_mode_by_hand_has_no_r_axis():
     cad = CadConfig.load(CONFIG / "cad.yaml")
     T_kd = read_matrix(CONFIG / "kukaTqr.csv")
     chain = compute_chain(T_kd, cad)
-    # By hand: the hole is (65 + 58.1, 0.05) in qr_divot_corrected, which is qr_divot turned by
-    # -4 deg: c, s = cos 4, sin 4 -> (c*123.1 + s*0.05, -s*123.1 + c*0.05) in qr_divot.
-    c, s = np.cos(np.radians(4)), np.sin(np.radians(4))
-    p_divot = np.array([c * 123.1 + s * 0.05, -s * 123.1 + c * 0.05])
-    expected = T_kd[:2, :2] @ p_divot + T_kd[:2, 3]
+    # By hand: the hole is (65 + 58.1, 0.05) in qr_divot; R_axis corrects the camera only.
+    expected = T_kd[:2, :2] @ [123.1, 0.05] + T_kd[:2, 3]
     np.testing.assert_allclose(chain.T_kuka_ws[:2, 3], expected, atol=1e-9)
     assert chain.T_kuka_ws[2, 3] == pytest.approx(88.8575)
-    np.testing.assert_allclose(chain.R_axis[:2, :2], [[c, s], [-s, c]], atol=1e-12)
+    np.testing.assert_allclose(chain.R_axis, np.eye(4), atol=1e-15)
     # The contract's figure: the hole near (0.66, -0.22, 0.089) m in iiwa_link_0.
     np.testing.assert_allclose(mm_to_m(chain.T_kuka_ws)[:3, 3], [0.66, -0.22, 0.089], atol=0.02)
 
@@ -33,11 +30,24 @@ def test_camera_mode_uses_the_measured_pose_with_its_rotation():
     cad = CadConfig.load(CONFIG / "cad.yaml")
     measured = make_transform(rot_z(np.radians(4)), [56.96, 15.09, 0.0])
     chain = compute_chain(np.eye(4), cad, measured)
+    c, s = np.cos(np.radians(4)), np.sin(np.radians(4))
+    np.testing.assert_allclose(chain.R_axis[:2, :2], [[c, s], [-s, c]], atol=1e-12)
     # R_axis(-4) and the measured +4 deg cancel in rotation; the hole is 58.1 along the
     # measured marker's x: R_axis @ (t + Rz(4) @ (58.1, 0.05)).
     t = rot_z(cad.r_axis) @ (np.array([56.96, 15.09, 0]) + rot_z(np.radians(4)) @ [58.1, 0.05, 0])
     np.testing.assert_allclose(chain.T_kuka_ws[:3, 3], t, atol=1e-9)
     np.testing.assert_allclose(chain.T_kuka_ws[:3, :3], np.eye(3), atol=1e-12)
+
+
+def test_r_axis_turns_the_thesis_measurement_toward_cad():
+    """The sign argument of docs/camera.md: Rz(-4) brings the measured T_DIVOT^CUT's direction
+    (+14.8 deg) closer to CAD's x axis; Rz(+4) would take it further away."""
+    cad = CadConfig.load(CONFIG / "cad.yaml")
+    measured = np.array([56.96, 15.09, 0.0])
+    corrected = rot_z(cad.r_axis) @ measured
+    wrong = rot_z(-cad.r_axis) @ measured
+    angle = lambda v: abs(np.degrees(np.arctan2(v[1], v[0])))  # noqa: E731
+    assert angle(corrected) < angle(measured) < angle(wrong)
 
 
 def test_mm_m_round_trip():
