@@ -29,7 +29,7 @@
 #                workspace centre (Appendix B)
 # time_out       no target on /Pose4kuka for this long: stop the   2.0            s      (0, 60]
 #                servo and go home
-# scaling_factor handle displacement -> tool displacement (0.8)    0.8            -      (0, 10]
+# scaling_factor handle -> tool displacement (no thesis value)     0.8            -      (0, 10]
 # max_tool_speed the real-time setpoint of the tool tip moves at     0.1            m/s    (0, 1]
 #                most this fast towards the target, and every
 #                setpoint on the way is constrained again: the

@@ -5,7 +5,9 @@
 
 A.csv: the divots in iiwa_link_0 (tool tip, mm), B.csv: the same divots in the divot marker's
 frame (mm); one x,y,z row each. Fits a rotation about z plus a translation (--full-3d: any
-rotation) and prints the residual of every point.
+rotation), prints the residual of every point and their RMS, and writes the residual vectors
+(dx, dy, dz mm per divot, measured minus fitted) next to the matrix: kukaTqr_residuals.csv,
+which computation.py reports with the chain. The thesis's Appendix D.1 data: RMS 1.163 mm.
 """
 
 import argparse
@@ -13,7 +15,12 @@ import sys
 
 import numpy as np
 
-from camera.calibration import CalibrationError, fit_fixed_point
+from camera.calibration import (
+    CalibrationError,
+    fit_fixed_point,
+    residual_file,
+    residual_summary,
+)
 from camera.csv_files import CsvFormatError, read_points, write_matrix
 
 
@@ -58,11 +65,19 @@ def main(argv=None):
     print(fit.T)
     if fit.yaw is not None:
         print(f"rotation about z: {np.degrees(fit.yaw):.4f} deg")
-    for i, r in enumerate(fit.residuals):
-        print(f"point {i}: residual {r:.3f} mm")
+    for i, (r, v) in enumerate(zip(fit.residuals, fit.residual_vectors, strict=True)):
+        print(f"point {i}: residual {r:.3f} mm ({v[0]:+.3f}, {v[1]:+.3f}, {v[2]:+.3f})")
     print(f"RMS residual: {fit.rms:.3f} mm")
+    print(residual_summary(fit.residual_vectors))
     write_matrix(args.out, fit.T)
-    print(f"wrote {args.out}")
+    np.savetxt(
+        residual_file(args.out),
+        fit.residual_vectors,
+        delimiter=",",
+        fmt="%.4f",
+        header="fixed-point fit residuals, measured minus fitted, dx,dy,dz [mm] per divot",
+    )
+    print(f"wrote {args.out} and {residual_file(args.out)}")
     return 0
 
 

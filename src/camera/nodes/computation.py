@@ -4,7 +4,10 @@
 Camera mode (~camera_calibration true): T_DIVOT^CUT is the measured /camera/relative_pose
 (asked for once on /camera/calibrate at start when ~calibrate_at_start); CAD mode: CAD's 65 mm.
 Writes ~output_csv (KukaTWS.csv, 4x4 mm), publishes /kuka/ws_center (latched, ~world_frame, m)
-and the static tf iiwa_link_0 -> qr_divot -> qr_divot_corrected -> qr_cut -> ws_center.
+and the static tf iiwa_link_0 -> qr_divot -> qr_divot_corrected -> qr_cut -> ws_center
+(qr_divot_corrected = qr_divot in CAD mode: R_axis corrects the camera only). Logs the
+fixed-point fit's residuals with T_KUKA^DIVOT when calibrate_fixed_point.py's residual file
+(kukaTqr_residuals.csv next to ~kuka_t_qr) exists.
 """
 
 import sys
@@ -15,8 +18,9 @@ import tf2_ros
 from geometry_msgs.msg import PoseStamped
 
 from camera import conversions
+from camera.calibration import residual_file, residual_summary
 from camera.chain import CadConfig, ChainError, compute_chain, m_to_mm, mm_to_m
-from camera.csv_files import CsvFormatError, read_matrix, write_matrix
+from camera.csv_files import CsvFormatError, read_matrix, read_points, write_matrix
 from teleop_msgs.srv import Calibrate
 
 FRAMES = ("qr_divot", "qr_divot_corrected", "qr_cut", "ws_center")
@@ -38,6 +42,12 @@ class Computation:
     def __init__(self, p):
         self.p = p
         self.T_kuka_divot = read_matrix(p["kuka_t_qr"])  # mm
+        residuals = residual_file(p["kuka_t_qr"])
+        if residuals.is_file():
+            self.fit_quality = residual_summary(read_points(residuals))
+        else:
+            self.fit_quality = f"no fixed-point residuals ({residuals} missing)"
+        rospy.loginfo(f"computation: T_KUKA^DIVOT from {p['kuka_t_qr']}: {self.fit_quality}")
         self.cad = CadConfig.load(p["cad_config"])
         self.tf = tf2_ros.StaticTransformBroadcaster()
         self.pub = rospy.Publisher("/kuka/ws_center", PoseStamped, queue_size=1, latch=True)
@@ -78,7 +88,7 @@ class Computation:
             f"computation ({mode} mode): T_DIVOT^CUT t = "
             f"{np.round(chain.T_divot_cut[:3, 3], 3).tolist()} mm, ws_center = "
             f"{np.round(T[:3, 3], 5).tolist()} m in {self.p['world_frame']}, "
-            f"wrote {self.p['output_csv']}"
+            f"wrote {self.p['output_csv']}; T_KUKA^DIVOT {self.fit_quality}"
         )
 
 

@@ -8,6 +8,7 @@ rotation (Kabsch). Points (N, 3) in mm, as the thesis gives them; T (4, 4) in mm
 """
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -20,11 +21,18 @@ class CalibrationError(ValueError):
 
 @dataclass
 class FixedPointFit:
-    """Result of fit_fixed_point: T (4, 4) mm, residuals (N,) mm, yaw [rad] (planar fit)."""
+    """Result of fit_fixed_point: T (4, 4) mm, residual vectors (N, 3) mm (measured minus
+    fitted: kuka - T marker), yaw [rad] (planar fit). The thesis's Appendix D.1 data give an RMS
+    of 1.163 mm (max 1.451 mm): the fit is no better than about a millimetre per divot."""
 
     T: np.ndarray
-    residuals: np.ndarray
+    residual_vectors: np.ndarray
     yaw: float | None
+
+    @property
+    def residuals(self):
+        """Residual lengths (N,) [mm]."""
+        return np.linalg.norm(self.residual_vectors, axis=1)
 
     @property
     def rms(self):
@@ -79,5 +87,22 @@ def fit_fixed_point(kuka, marker, full_3d=False):
         yaw = float(np.arctan2(H[0, 1] - H[1, 0], H[0, 0] + H[1, 1]))
         R = rot_z(yaw)
     T = make_transform(R, ck - R @ cm)
-    residuals = np.linalg.norm(kuka - (marker @ R.T + T[:3, 3]), axis=1)
-    return FixedPointFit(T=T, residuals=residuals, yaw=yaw)
+    return FixedPointFit(T=T, residual_vectors=kuka - (marker @ R.T + T[:3, 3]), yaw=yaw)
+
+
+def residual_file(matrix_path):
+    """Where calibrate_fixed_point.py writes the residuals of a matrix file: kukaTqr.csv ->
+    kukaTqr_residuals.csv (dx, dy, dz [mm] per divot)."""
+    p = Path(matrix_path)
+    return p.with_name(f"{p.stem}_residuals{p.suffix}")
+
+
+def residual_summary(residual_vectors):
+    """One line: RMS and max of the residual lengths and the RMS per axis [mm]."""
+    r = np.asarray(residual_vectors, dtype=float).reshape(-1, 3)
+    n = np.linalg.norm(r, axis=1)
+    axes = np.sqrt(np.mean(r**2, axis=0))
+    return (
+        f"fixed-point fit residuals over {len(r)} divots: RMS {np.sqrt(np.mean(n**2)):.3f} mm, "
+        f"max {n.max():.3f} mm (RMS x {axes[0]:.3f}, y {axes[1]:.3f}, z {axes[2]:.3f} mm)"
+    )

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import yaml
 
-from camera.csv_files import read_matrix
+from camera.csv_files import read_matrix, read_points
 from camera.markers import MarkerConfig, MarkerConfigError
 from camera.ply import read_ply, write_ply
 from camera.sim_world import KEYS, SimWorld, SimWorldError
@@ -40,8 +40,14 @@ def test_calibrate_cli_reproduces_the_thesis_file(tmp_path):
         250,
     )
     assert r.returncode == 0, r.stderr
-    assert r.stdout.count("residual") == 5  # one per point and the RMS
+    assert sum(line.startswith("point ") for line in r.stdout.splitlines()) == 4
+    assert "RMS residual: 1.163 mm" in r.stdout  # Appendix D.1's hand-read divots
     np.testing.assert_allclose(read_matrix(out), read_matrix(CONFIG / "kukaTqr.csv"), atol=0.01)
+    residuals = read_points(tmp_path / "kukaTqr_residuals.csv")
+    assert residuals.shape == (4, 3)
+    assert np.sqrt(np.mean(np.sum(residuals**2, axis=1))) == pytest.approx(1.163, abs=1e-3)
+    # the shipped residual file (computation.py reports it) is this fit's
+    np.testing.assert_allclose(read_points(CONFIG / "kukaTqr_residuals.csv"), residuals, atol=1e-4)
 
 
 def test_calibrate_cli_full_3d_and_errors(tmp_path):

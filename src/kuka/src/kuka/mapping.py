@@ -47,7 +47,8 @@ class HapticToToolMapping:
     ``anchor`` (m, iiwa_link_0) is where the handle's origin maps: the tool tip at the home
     pose (workspace centre plus the 15 mm offset of Appendix B), so the handle held at
     [0, 0, 0] during homing asks for exactly the pose the robot is in when the main loop starts.
-    ``scaling_factor`` (thesis 0.8) scales handle displacements into tool displacements.
+    ``scaling_factor`` scales handle displacements into tool displacements (the thesis names the
+    factor, Table 2 and Appendix B, but gives no value: 0.8 is this project's default).
     """
 
     def __init__(self, center_line, anchor, scaling_factor):
