@@ -23,6 +23,7 @@ withdrawn to clear the milled material, the person looks again and re-enters at 
 estimate of the hole: without guidance the re-entry lands elsewhere), WITHDRAW, DONE.
 """
 
+from bisect import bisect_right
 from collections import deque
 from dataclasses import dataclass
 
@@ -57,7 +58,7 @@ class Leg:
     b: np.ndarray  # (3,) end [m]
 
     def position(self, t):
-        s = 1.0 if self.t1 <= self.t0 else np.clip((t - self.t0) / (self.t1 - self.t0), 0, 1)
+        s = 1.0 if self.t1 <= self.t0 else min(max((t - self.t0) / (self.t1 - self.t0), 0.0), 1.0)
         return self.a + s * (self.b - self.a)
 
 
@@ -86,20 +87,10 @@ class SimulatedOperator:
         self._rng_speed = rng
         self._build(hole, start, y_tool)
         self.duration = self._legs[-1].t1
-        n = int(np.ceil((self.duration + 2.0) / NOISE_DT)) + 1
-        tremor = band_noise(
-            rng,
-            n,
-            NOISE_DT,
-            p.tremor_frequency - p.tremor_bandwidth / 2,
-            p.tremor_frequency + p.tremor_bandwidth / 2,
-        )
-        drift = band_noise(rng, n, NOISE_DT, 0.0, p.drift_cutoff)
-        self.tremor = p.tremor_rms * tremor  # (n, 3) at the hand [m], on the NOISE_DT grid
-        self.drift = p.drift_rms * drift
-        self._noise = self.tremor + self.drift
+        self._ends = [leg.t1 for leg in self._legs]
+        self._noise = None  # tremor + drift, drawn on first use (its own random stream)
         frames = int(np.ceil((self.duration + 2.0) * p.view_rate)) + 1
-        self._look_noise = rng.normal(0.0, p.visual_noise, (frames, 2))
+        self._look_noise = np.random.default_rng([p.seed, 2]).normal(0, p.visual_noise, (frames, 2))
         self._seen = deque()
         self._t_last = None
         self.correction = np.zeros(2)  # lateral offset (x, y) of the hand from its plan [m]
@@ -139,10 +130,8 @@ class SimulatedOperator:
         self._here, self._t = target, self._t + duration
 
     def _leg(self, t):
-        for leg in self._legs:
-            if t < leg.t1:
-                return leg
-        return None
+        i = bisect_right(self._ends, t)
+        return self._legs[i] if i < len(self._legs) else None
 
     def phase(self, t):
         """Name of the phase at time t [s] since the task started (PHASES)."""
@@ -169,10 +158,37 @@ class SimulatedOperator:
         leg = self._leg(t)
         return self._legs[-1].b if leg is None else leg.position(t)
 
+    def _draw_hand_noise(self):
+        p = self.params
+        rng = np.random.default_rng([p.seed, 1])
+        n = int(np.ceil((self.duration + 2.0) / NOISE_DT)) + 1
+        half = p.tremor_bandwidth / 2
+        band = (p.tremor_frequency - half, p.tremor_frequency + half)
+        self._tremor = p.tremor_rms * band_noise(rng, n, NOISE_DT, *band)
+        self._drift = p.drift_rms * band_noise(rng, n, NOISE_DT, 0.0, p.drift_cutoff)
+        self._noise = self._tremor + self._drift
+        self._n_noise = n
+
+    @property
+    def tremor(self):
+        """(n, 3) tremor at the hand [m] on the NOISE_DT grid from t = 0."""
+        if self._noise is None:
+            self._draw_hand_noise()
+        return self._tremor
+
+    @property
+    def drift(self):
+        """(n, 3) slow drift at the hand [m] on the NOISE_DT grid from t = 0."""
+        if self._noise is None:
+            self._draw_hand_noise()
+        return self._drift
+
     def hand_noise(self, t):
         """Tremor plus drift (3,) at the hand [m] at time t (linear on the NOISE_DT grid)."""
-        x = min(max(t, 0.0) / NOISE_DT, len(self.tremor) - 1.0)
-        i = min(int(x), len(self.tremor) - 2)
+        if self._noise is None:
+            self._draw_hand_noise()
+        x = min(max(t, 0.0) / NOISE_DT, self._n_noise - 1.0)
+        i = min(int(x), self._n_noise - 2)
         s = x - i
         return (1.0 - s) * self._noise[i] + s * self._noise[i + 1]
 
@@ -198,11 +214,13 @@ class SimulatedOperator:
                 # where the tool should have been in that frame (relative to the hole as the
                 # person sees it) minus where it was seen
                 error = self.plan(look[0])[:2] - look[1]
-                size = np.hypot(*error)
+                size = float(np.sqrt(error @ error))
                 if size > p.deadband:
                     self.correction += p.visual_gain * (1.0 - p.deadband / size) * error * dt
-                size = np.hypot(*self.correction)
+                size = float(np.sqrt(self.correction @ self.correction))
                 if size > p.correction_limit:
                     self.correction *= p.correction_limit / size
         plan = self._legs[-1].b if leg is None else leg.position(t)
-        return plan + np.array([*self.correction, 0.0]) + self.hand_scale * self.hand_noise(t)
+        out = plan + self.hand_scale * self.hand_noise(t)
+        out[:2] += self.correction
+        return out

@@ -3,6 +3,7 @@ correction is visual only (no scene, no configuration), its intended path depend
 seed and on what it sees."""
 
 import ast
+import importlib.util
 import inspect
 from pathlib import Path
 
@@ -45,7 +46,7 @@ def test_the_operator_module_knows_no_scene_no_configuration_no_ros():
         if isinstance(n, ast.Import | ast.ImportFrom)
         for a in n.names
     }
-    assert imported <= {"collections", "dataclasses", "numpy", "experiments"}
+    assert imported <= {"bisect", "collections", "dataclasses", "numpy", "experiments"}
     names = set(inspect.signature(SimulatedOperator).parameters)
     assert names == {"hole_top", "start", "tool_rotation", "params", "hand_scale"}
     op = SimulatedOperator(HOLE, MAPPING.anchor, MAPPING.tool_rotation)  # no scene, no config
@@ -182,3 +183,67 @@ def test_a_config_entry_without_a_source_is_refused():
     del d["feed"]
     with pytest.raises(OperatorError, match="feed"):
         OperatorConfig.from_dict(d)
+
+
+# --- the operator's hand on the haptic station (experiments.hand_in_loop) ---
+
+
+def omni_test_scene():
+    """The omni unit tests' thesis scene (src/omni/test/unit/conftest.py), loaded by path: a
+    second module named ``conftest`` would shadow this package's own."""
+    path = Path(__file__).resolve().parents[3] / "omni" / "test" / "unit" / "conftest.py"
+    spec = importlib.util.spec_from_file_location("omni_unit_scene", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+FAST = {"speed": 0.03, "feed": 0.006, "dwell": 0.15, "leg_speed_sd_log": 0.0, "clear_cycles": 2}
+TRUE_OFFSET = np.array([0.0002, -0.0001, 0.0])  # the true hole vs the calibrated centre
+
+
+@pytest.fixture(scope="module")
+def hand_runs():
+    """One operator (seed 2, aiming SD 1 mm) drilling the true hole, with the guide at the
+    calibrated centre 0.22 mm away: feedback on, feedback off, and feedback off shown the
+    feedback-on run's tool tips."""
+    from experiments.hand_in_loop import run_hand
+
+    omni = omni_test_scene()
+    params = OperatorParams.nominal(CONFIG, seed=2).replace(aim_sd=0.001, **FAST)
+
+    def run(feedback, seen=None):
+        world = omni.Scene()
+        m = world.mapping
+        op = SimulatedOperator(omni.WS_CENTER + TRUE_OFFSET, m.anchor, m.tool_rotation, params, 0.8)
+        return op, run_hand(op, world.scene, m, feedback, seen_override=seen)
+
+    on = run(True)
+    return {"centre": omni.WS_CENTER, "on": on, "off": run(False), "shown": run(False, on[1].seen)}
+
+
+def test_with_feedback_the_guide_holds_the_burr_near_its_axis_whatever_the_aim(hand_runs):
+    op, r = hand_runs["on"]
+    centre = hand_runs["centre"]
+    assert min(np.hypot(*(a - centre[:2])) for a in op.aims) > 0.0005  # aims well off the axis
+    # the guide's 0.3 mm play plus what the hand's push deflects it (the rendered stiffness)
+    assert np.hypot(*(r.deepest - centre)[:2]) < 0.0008
+    assert np.ptp(r.below[:, :2], axis=0).max() < 0.0008  # re-entries land in the same hole
+    assert r.deepest[2] == pytest.approx(centre[2] + TRUE_OFFSET[2] - op.params.depth, abs=5e-4)
+
+
+def test_without_feedback_each_reentry_lands_where_the_person_aims(hand_runs):
+    op, r = hand_runs["off"]
+    np.testing.assert_allclose(r.deepest[:2], op.aims[-1], atol=3e-4)
+    spread = np.ptp(r.below[:, :2], axis=0).max()
+    reentries = np.ptp(np.array(op.aims), axis=0).max()
+    assert spread > 0.8 * reentries > 0.0005  # the hole is enlarged by the re-entries
+    assert np.linalg.norm(r.force, axis=1).max() < 2.0  # viscosity only
+
+
+def test_feedback_changes_the_forces_not_the_intended_path(hand_runs):
+    """Feedback off, shown the tool tips of the feedback-on run: the operator's intended path is
+    the feedback-on one to the last bit; the rendered forces are not."""
+    (_, on), (_, shown) = hand_runs["on"], hand_runs["shown"]
+    np.testing.assert_array_equal(shown.intended, on.intended)
+    assert np.abs(on.force - shown.force).max() > 0.5
