@@ -48,8 +48,12 @@ drift_cutoff: {dist: fixed, value: 1.0, unit: Hz,
 # --- visual correction: identical in all four configurations ---
 visual_delay: {dist: normal, mean: 0.25, sd: 0.04, low: 0.12, high: 0.45, unit: s,
   source: "visuomotor reaction of about 0.2 s (textbook value) plus the views' latency (camera 15 fps, rviz/CHAI3D display): assumed 0.25 s"}
-visual_gain: {dist: normal, mean: 2.0, sd: 0.4, low: 0.5, high: 4.0, unit: 1/s,
-  source: "assumed: a correction crossover of about 0.3 Hz, stable with the delay (gain x delay < pi/2) and below the 2 Hz of voluntary motion (Riviere et al. 1997)"}
+visual_gain: {dist: normal, mean: 0.6, sd: 0.15, low: 0.2, high: 1.0, unit: "-",
+  source: "assumed: the fraction of a seen error one corrective move removes (move-and-wait, Ferrell 1965, Remote manipulation with transmission delay)"}
+correction_time: {dist: fixed, value: 0.2, unit: s,
+  source: "assumed: one small corrective hand movement"}
+wait: {dist: normal, mean: 0.3, sd: 0.1, low: 0.1, high: 0.8, unit: s,
+  source: "Ferrell 1965: under delay operators move, then wait to see the result (move-and-wait); the extra wait beyond the own visual delay is assumed"}
 visual_noise: {dist: fixed, value: 0.00015, unit: m,
   source: "one pixel of the Acusense view at 0.3 m (fx = 2084 px: 0.14 mm/px, docs ARCHITECTURE camera facts)"}
 view_rate: {dist: fixed, value: 15.0, unit: Hz,

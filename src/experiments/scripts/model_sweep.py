@@ -13,7 +13,7 @@ the hole centre = the mean lateral tool tip below the block top over the deepest
 its offset from the true hole (x, y, global), and the diameter proxy = burr + 2 x the largest
 distance of the burr axis from that centre while in the material (the enclosing circle). No
 material removal or scan: the drill engineer's engines do that. Writes DIR/trials.csv,
-DIR/sweep.csv, DIR/tables.md and DIR/sensitivity.png.
+DIR/sweep_*.csv, DIR/tables.md and DIR/sensitivity.png.
 """
 
 import argparse
@@ -209,6 +209,7 @@ def main(argv=None):
     ap.add_argument("--trials", type=int, default=4, help="trials per configuration (Tables)")
     ap.add_argument("--sweep-trials", type=int, default=2, help="trials per sweep level")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--sweep-keys", default=",".join(SWEEP), help="parameters to sweep")
     ap.add_argument("--part", choices=("tables", "sweep", "all", "report"), default="all")
     args = ap.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
@@ -224,7 +225,8 @@ def main(argv=None):
                 write_rows(args.out / "trials.csv", rows)
     if args.part in ("sweep", "all"):
         sweep_rows = []
-        for key, levels in SWEEP.items():
+        keys = args.sweep_keys.split(",")
+        for key, levels in ((k, SWEEP[k]) for k in keys):
             for level in levels:
                 for name in ("NCNH", "SHNC"):
                     for s in seeds[: args.sweep_trials]:
@@ -232,9 +234,10 @@ def main(argv=None):
                             trial(name, s, {key: level}, world_config, op_config, kuka)
                         )
                         print(f"sweep {key}={level} {name} seed {s}: {sweep_rows[-1]}", flush=True)
-                        write_rows(args.out / "sweep.csv", sweep_rows)
+                        write_rows(args.out / f"sweep_{'_'.join(keys)}.csv", sweep_rows)
     if args.part in ("report", "all"):
-        rows, sweep_rows = read_rows(args.out / "trials.csv"), read_rows(args.out / "sweep.csv")
+        rows = read_rows(args.out / "trials.csv")
+        sweep_rows = [r for f in sorted(args.out.glob("sweep_*.csv")) for r in read_rows(f)]
         for r in rows + sweep_rows:
             for k, v in r.items():
                 if k not in ("config",) and v != "":

@@ -4,10 +4,13 @@ The operator sees the real scene only through the views (camera, rviz, CHAI3D): 
 visual estimate with its own error (``aim_sd`` per trial, a fresh ``reentry_sd`` at each
 re-entry) and the tool tip as the robot's measured tool tip, ``visual_delay`` old, refreshed at
 ``view_rate`` with ``visual_noise`` per look. It plans the task in the robot's work area
-(iiwa_link_0, m) relative to the hole as it sees it, and corrects laterally: the difference
-between where it meant the tool to be and where it sees the tool moves the hand at
-``visual_gain`` per second, errors below ``deadband`` are ignored, and the hand never strays
-more than ``correction_limit`` from its plan. On top, the hand trembles (band-limited noise around
+(iiwa_link_0, m) relative to the hole as it sees it, and corrects laterally by move-and-wait
+(Ferrell 1965): while its plan holds still sideways, it compares where it meant the tool to be
+with where it sees it, moves the hand by ``visual_gain`` times that error (errors below
+``deadband`` ignored) over ``correction_time``, then waits its visual delay plus ``wait`` for
+the result before looking for the next correction; the hand never strays more than
+``correction_limit`` from its plan. Waiting for the result keeps the correction stable when
+the robot and the views lag, as a person's is. On top, the hand trembles (band-limited noise around
 ``tremor_frequency``) and drifts slowly (below ``drift_cutoff``).
 
 The output is the intended hand position as a tool-tip point (``target(t, seen_tip)``); the
@@ -34,6 +37,7 @@ from experiments.operator_params import OperatorError, OperatorParams
 PHASES = ("MOVE_AWAY", "APPROACH", "DESCEND", "DRILL", "CLEAR", "WITHDRAW", "DONE")
 CORRECTING = ("APPROACH", "DESCEND", "DRILL", "CLEAR")
 NOISE_DT = 0.001  # [s] grid of the pre-drawn tremor and drift
+SETTLED = 0.0003  # [m] a tool that moved less than this during `wait` is seen at rest
 
 __all__ = ["PHASES", "OperatorError", "OperatorParams", "SimulatedOperator", "band_noise"]
 
@@ -92,8 +96,11 @@ class SimulatedOperator:
         frames = int(np.ceil((self.duration + 2.0) * p.view_rate)) + 1
         self._look_noise = np.random.default_rng([p.seed, 2]).normal(0, p.visual_noise, (frames, 2))
         self._seen = deque()
+        self._recent = deque()  # (t, (2,)) the seen tool tips of the last 2 s, for motion
         self._t_last = None
         self.correction = np.zeros(2)  # lateral offset (x, y) of the hand from its plan [m]
+        self._move = (0.0, np.zeros(2), np.zeros(2))  # (start time, from, to) of a correction
+        self._next_look = 0.0
 
     def _build(self, hole, start, y_tool):
         p, up = self.params, np.array([0.0, 0.0, 1.0])
@@ -153,6 +160,23 @@ class SimulatedOperator:
         noise = self._look_noise[min(frame, len(self._look_noise) - 1)]
         return t_frame, self._seen[0][1][:2] + noise
 
+    def _settled(self, t, t_frame):
+        """The plan holds still sideways now and since `wait` before the frame, and the tool
+        was seen at rest over that wait (a person waits for a lagging robot to stop)."""
+        p = self.params
+        if not all(self._still(self._leg(s)) for s in (t, t_frame, t_frame - p.wait)):
+            return False
+        then = [xy for s, xy in self._recent if t_frame - p.wait <= s <= t_frame]
+        if not then:
+            return False
+        moved = then[-1] - then[0]
+        return float(np.sqrt(moved @ moved)) < SETTLED
+
+    @staticmethod
+    def _still(leg):
+        """True for a leg whose plan does not move sideways (a pause or a vertical motion)."""
+        return leg is not None and abs(leg.b[0] - leg.a[0]) + abs(leg.b[1] - leg.a[1]) < 1e-12
+
     def plan(self, t):
         """The planned tool tip (3,) at time t, before correction, tremor and drift."""
         leg = self._leg(t)
@@ -197,29 +221,38 @@ class SimulatedOperator:
 
         ``seen_tip`` (3,) [m]: the robot's measured tool tip now (what the views show; the
         operator's delay and noise are applied here); None: nothing new is seen. Call with
-        non-decreasing t: the correction integrates over the calls.
+        non-decreasing t: the correction evolves over the calls.
         """
         t = float(t)
         if self._t_last is not None and t < self._t_last:
             raise OperatorError(f"t = {t}: earlier than the last call ({self._t_last})")
-        dt = 0.0 if self._t_last is None else t - self._t_last
         self._t_last = t
         if seen_tip is not None:
-            self._seen.append((t, np.asarray(seen_tip, dtype=float).reshape(3)))
+            seen_tip = np.asarray(seen_tip, dtype=float).reshape(3)
+            self._seen.append((t, seen_tip))
+            self._recent.append((t, seen_tip[:2]))
+            while self._recent[0][0] < t - 2.0:
+                self._recent.popleft()
         leg = self._leg(t)
         p = self.params
-        if leg is not None and leg.phase in CORRECTING and dt > 0.0:
+        if leg is not None and leg.phase in CORRECTING and t >= self._next_look:
             look = self._perceived(t)
-            if look is not None:
+            if look is not None and self._settled(t, look[0]):
                 # where the tool should have been in that frame (relative to the hole as the
                 # person sees it) minus where it was seen
                 error = self.plan(look[0])[:2] - look[1]
                 size = float(np.sqrt(error @ error))
                 if size > p.deadband:
-                    self.correction += p.visual_gain * (1.0 - p.deadband / size) * error * dt
-                size = float(np.sqrt(self.correction @ self.correction))
-                if size > p.correction_limit:
-                    self.correction *= p.correction_limit / size
+                    step = p.visual_gain * (1.0 - p.deadband / size) * error
+                    target = self.correction + step
+                    size = float(np.sqrt(target @ target))
+                    if size > p.correction_limit:
+                        target *= p.correction_limit / size
+                    self._move = (t, self.correction.copy(), target)
+                    self._next_look = t + p.correction_time + p.visual_delay + p.wait
+        t0, start, end = self._move
+        s = min(max((t - t0) / self.params.correction_time, 0.0), 1.0)
+        self.correction = start + s * (end - start)
         plan = self._legs[-1].b if leg is None else leg.position(t)
         out = plan + self.hand_scale * self.hand_noise(t)
         out[:2] += self.correction

@@ -41,7 +41,9 @@ RANGES = {
     "drift_rms": (0.0, 0.005),  # slow involuntary drift at the hand, RMS per axis [m]
     "drift_cutoff": (0.01, 5.0),  # drift bandwidth [Hz]
     "visual_delay": (0.0, 1.0),  # from a frame on the views to the corrective motion [s]
-    "visual_gain": (0.0, 20.0),  # correction rate per metre of seen error [1/s]
+    "visual_gain": (0.0, 1.0),  # fraction of a seen error one corrective move removes [-]
+    "correction_time": (0.01, 2.0),  # duration of one corrective move [s]
+    "wait": (0.0, 3.0),  # after a move, the wait for its result beyond the visual delay [s]
     "visual_noise": (0.0, 0.005),  # SD per axis of one look at the tool vs the target [m]
     "view_rate": (1.0, 100.0),  # rate at which the views are looked at / refreshed [Hz]
     "deadband": (0.0, 0.005),  # seen errors smaller than this are not corrected [m]
@@ -72,7 +74,9 @@ class OperatorParams:
     drift_rms: float = 8e-5
     drift_cutoff: float = 1.0
     visual_delay: float = 0.25
-    visual_gain: float = 2.0
+    visual_gain: float = 0.6
+    correction_time: float = 0.2
+    wait: float = 0.3
     visual_noise: float = 0.00015
     view_rate: float = 15.0
     deadband: float = 0.0001

@@ -124,26 +124,32 @@ def test_tremor_reaches_the_tool_scaled_by_the_mapping():
     assert np.sqrt(np.mean(diff**2)) == pytest.approx(0.8 * shaky.params.tremor_rms, rel=0.1)
 
 
-def test_visual_correction_removes_a_seen_offset_with_its_delay_and_gain():
+def test_visual_correction_moves_and_waits_and_cancels_a_seen_offset():
     """During the pause over the hole the robot's tool tip jumps 1 mm off where the hand asks:
-    nothing happens for the visual delay, then the hand moves to cancel it at the gain's rate."""
+    nothing happens for the visual delay, then corrective moves of gain x the seen error, each
+    followed by a wait for its result, cancel it."""
     op = make(**QUIET, dwell=6.0, deadband=0.0)
-    pause = next(leg for leg in op._legs if leg.phase == "APPROACH" and leg.a is leg.b)
-    t_step = pause.t0 + 1.0
-    offset = np.array([0.001, 0.0, 0.0])
-    times, x = run_open_loop(op, dt=0.001, lag=lambda t: offset * (t >= t_step))
     p = op.params
+    pause = next(leg for leg in op._legs if leg.phase == "APPROACH" and leg.a is leg.b)
+    t_step = pause.t0 + 2.0
+    offset = np.array([0.001, 0.0, 0.0])
+    times = np.arange(0.0, pause.t1, 0.001)
+    seen, corrections = None, []
+    for t in times:
+        x = op.target(t, seen)
+        corrections.append(op.correction.copy())
+        seen = x + offset * (t >= t_step)
+    c = np.array(corrections)[:, 0]
     react = t_step + p.visual_delay
-    before = (times > pause.t0 + 0.5) & (times < react - 1.0 / p.view_rate)
-    assert np.abs(x[before][:, :2] - op.aims[0]).max() < 2e-5  # nothing yet (1 ms seen lag)
-    # until the correction itself is seen (one more delay) the hand moves at gain x offset
-    i = np.searchsorted(times, react + p.visual_delay)
-    ramp = p.visual_gain * p.visual_delay * offset[0]
-    assert op.aims[0][0] - x[i][0] == pytest.approx(
-        ramp, abs=1.5 * p.visual_gain * 1e-3 / p.view_rate
+    before = times < react
+    assert (
+        np.abs(c[before & (times > t_step - 0.5)] - c[np.searchsorted(times, t_step)]).max() < 2e-5
     )
-    i = np.searchsorted(times, pause.t1)
-    np.testing.assert_allclose(x[i][:2] + offset[:2], op.aims[0], atol=5e-5)  # cancelled
+    moved = np.flatnonzero(times >= react)[0] + np.flatnonzero(np.abs(c[times >= react]) > 5e-5)[0]
+    assert times[moved] < react + p.correction_time + p.visual_delay + p.wait + 2 / p.view_rate
+    first = c[min(moved + int(p.correction_time / 0.001), len(c) - 1)]
+    assert -first == pytest.approx(p.visual_gain * 1e-3, rel=0.2)  # a fraction, not all at once
+    assert c[-1] == pytest.approx(-1e-3, abs=5e-5)  # cancelled by the end of the pause
 
 
 def test_the_correction_never_exceeds_its_limit():
