@@ -177,6 +177,7 @@ def plot(rows, sweep_rows, path, op_config):
 
     fig, axes = plt.subplots(2, len(SWEEP), figsize=(4 * len(SWEEP), 6.5), sharey="row")
     nominal = OperatorParams.nominal(op_config)
+    swept = {x["seed"] for x in sweep_rows}  # the nominal level on the sweep's seeds (paired)
     for j, key in enumerate(SWEEP):
         for cfg, colour in (("NCNH", "tab:red"), ("SHNC", "tab:blue")):
             levels = sorted({*SWEEP[key], getattr(nominal, key)})
@@ -184,7 +185,7 @@ def plot(rows, sweep_rows, path, op_config):
                 means, sds = [], []
                 for level in levels:
                     if np.isclose(level, getattr(nominal, key)):
-                        sel = [x for x in rows if x["config"] == cfg]
+                        sel = [x for x in rows if x["config"] == cfg and x["seed"] in swept]
                     else:
                         sel = [x for x in sweep_rows if x["config"] == cfg and x[key] == level]
                     m, sd, _ = stats([x[metric] for x in sel])
