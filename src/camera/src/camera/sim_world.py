@@ -19,7 +19,7 @@ from camera.detection_bias import DetectionBias
 from camera.markers import marker_bits, marker_texture
 from camera.sim_render import Scene, TexturedPlane
 from camera.transforms import make_transform, rot_x, rot_z
-from camera.yaml_files import parse_guarded, read_yaml
+from camera.yaml_files import parse_guarded
 
 
 class SimWorldError(ValueError):
