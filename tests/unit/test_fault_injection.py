@@ -73,6 +73,9 @@ def test_every_link_fault_ends_stopped_with_a_reason_and_no_command_beyond_limit
             assert proxy.injected
             assert controller.reason, "STOPPED without a reason"
             check_commands(proxy)
+            # the proxy records a command when its thread forwards it: let what the controller
+            # sent before it stopped pass (no step runs meanwhile), then nothing more may come
+            time.sleep(0.3)
             sent = len(proxy.commands)
             run(controller, lambda: False, timeout=0.3)  # STOPPED: nothing more is commanded
             later = [c for _, c in proxy.commands[sent:]]
