@@ -39,6 +39,9 @@ APT_PACKAGES=(
   rviz xvfb imagemagick
   # Python
   python3-numpy python3-yaml python3-pytest python3-hypothesis python3-venv python3-pip
+  # markerless registration: scipy's cKDTree for ICP (Open3D from PyPI would replace Debian's
+  # numpy 1.24 by 1.26 and bring some 60 packages: docs/camera.md)
+  python3-scipy
 )
 
 [[ -r /etc/debian_version ]] || fail "this script targets Debian 12 (bookworm); /etc/debian_version is missing"
@@ -86,7 +89,7 @@ else
   say "PyPI packages: up to date"
 fi
 "$VENV/bin/python" - <<'EOF' || fail "the venv cannot import what the workspace needs (see above)"
-import numpy, yaml, cv2, rospy, PyKDL, tf2_ros  # noqa: F401
+import numpy, yaml, cv2, rospy, PyKDL, tf2_ros, scipy.spatial  # noqa: F401
 assert int(numpy.__version__.split(".")[0]) < 2, f"numpy {numpy.__version__}: Debian's ROS needs < 2"
 assert hasattr(cv2.aruco, "ArucoDetector"), f"OpenCV {cv2.__version__} lacks cv2.aruco.ArucoDetector"
 EOF

@@ -3,12 +3,17 @@
 Frames: T_world_cam (4, 4, m) is the optical frame (z forward, x right, y down) in the world;
 a TexturedPlane's frame has the rectangle in its x-y plane, centred at the origin, x along the
 texture's columns and y along its rows upwards (the ArUco marker convention, z out of the face).
-Colour: each plane is warped into the view by its homography (cv2.warpPerspective, only over its
-bounding box), drawn far to near; an infinite ground plane fills the rest. Depth: ray-plane
-intersection per pixel. Images are (H, W, 3) uint8 RGB, depth (H, W) float32 in m (NaN = none).
+
+Colour (cheap enough for 15 Hz at 1600x1200 on one core, issue 13): the ground is a half-plane
+of the image filled as a polygon; each plane is warped into the view by one homography
+(cv2.warpPerspective of its uint8 texture, straight into its bounding box of the image with a
+transparent border), drawn by layer then far to near; the blur runs over the planes' bounding
+box only (the ground is uniform). Noise comes from a precomputed pool (NoisePool). Depth: the
+inverse depth of a plane is affine in the pixel coordinates, so each plane costs one
+multiply-add over its bounding box (camera.depth_render adds solids and the noise model).
+Images are (H, W, 3) uint8 RGB, depth (H, W) float32 in m (NaN = no return).
 """
 
-import functools
 from dataclasses import dataclass
 
 import cv2
@@ -59,6 +64,10 @@ class TexturedPlane:
     name: str = ""
     layer: int = 0  # drawn by layer, then far to near: decals (markers) on layer 1
 
+    def __post_init__(self):
+        # One uint8 copy, contiguous, for the warp (textures are given as floats or uint8).
+        self.texture_u8 = np.ascontiguousarray(np.clip(np.rint(self.texture), 0, 255), np.uint8)
+
 
 @dataclass
 class Scene:
@@ -88,51 +97,71 @@ def _plane_homography(plane, T_cam_world, K):
     return H, corners_cam
 
 
-@functools.lru_cache(maxsize=4)
-def _rays(intr):
-    """Rays (H, W, 3) with z = 1 through every pixel centre (read-only, cached)."""
-    u, v = np.meshgrid(np.arange(intr.width), np.arange(intr.height))
-    rays = np.stack([(u - intr.cx) / intr.fx, (v - intr.cy) / intr.fy, np.ones(u.shape)], axis=-1)
-    rays.setflags(write=False)
+def pixel_rays(intr):
+    """Rays (H, W, 3) float32 with z = 1 through every pixel centre."""
+    u = (np.arange(intr.width, dtype=np.float32) - np.float32(intr.cx)) / np.float32(intr.fx)
+    v = (np.arange(intr.height, dtype=np.float32) - np.float32(intr.cy)) / np.float32(intr.fy)
+    rays = np.empty((intr.height, intr.width, 3), np.float32)
+    rays[..., 0] = u[None, :]
+    rays[..., 1] = v[:, None]
+    rays[..., 2] = 1.0
     return rays
 
 
-def _ground_mask(scene, T_world_cam, intr):
-    """(H, W) bool: pixels whose ray meets the ground plane in front of the camera."""
-    n = T_world_cam[:3, :3].T @ np.array([0.0, 0.0, 1.0])
-    c = scene.ground_z - T_world_cam[2, 3]
-    du = (n[0] / intr.fx) * (np.arange(intr.width, dtype=np.float32) - intr.cx)
-    dv = (n[1] / intr.fy) * (np.arange(intr.height, dtype=np.float32) - intr.cy) + n[2]
-    return c * (dv[:, None] + du[None, :]) > 0
+def inverse_depth_coefficients(n_cam, d_cam, intr):
+    """(a, b, c) with 1 / z = a u + b v + c on the plane n_cam . X = d_cam (camera frame, m)."""
+    a = n_cam[0] / (intr.fx * d_cam)
+    b = n_cam[1] / (intr.fy * d_cam)
+    c = (n_cam[2] - n_cam[0] * intr.cx / intr.fx - n_cam[1] * intr.cy / intr.fy) / d_cam
+    return a, b, c
 
 
-def _ground_depth(scene, T_world_cam, rays):
-    """z-depth (H, W) of the ground plane, inf where the ray misses it."""
+def _clip_half_plane(poly, a, b, c):
+    """Sutherland-Hodgman: the part of a convex polygon (k, 2) with a x + b y + c > 0."""
+    out = []
+    s = poly @ np.array([a, b]) + c
+    for i in range(len(poly)):
+        j = (i + 1) % len(poly)
+        if s[i] > 0:
+            out.append(poly[i])
+        if (s[i] > 0) != (s[j] > 0):
+            out.append(poly[i] + (poly[j] - poly[i]) * (s[i] / (s[i] - s[j])))
+    return np.array(out)
+
+
+def _fill_ground(img, scene, T_world_cam, intr):
+    """Ground colour where the pixel's ray meets the ground plane in front, background elsewhere."""
     n = T_world_cam[:3, :3].T @ np.array([0.0, 0.0, 1.0])  # world z in the camera
-    c = scene.ground_z - T_world_cam[2, 3]  # signed height of the ground below the camera
-    denom = rays @ n
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = c / denom
-    return np.where(np.isfinite(t) & (t > 0), t, np.inf)
+    h = scene.ground_z - T_world_cam[2, 3]  # < 0: the ground is below the camera
+    # The ray through (u, v) meets the ground in front when h * (n . ray) > 0: a half-plane.
+    a, b = h * n[0] / intr.fx, h * n[1] / intr.fy
+    c = h * (n[2] - n[0] * intr.cx / intr.fx - n[1] * intr.cy / intr.fy)
+    img[:] = np.asarray(scene.background_rgb, np.uint8)
+    rect = np.array(
+        [[-0.5, -0.5], [intr.width - 0.5, -0.5], [intr.width - 0.5, intr.height - 0.5]]
+        + [[-0.5, intr.height - 0.5]]
+    )
+    poly = _clip_half_plane(rect, a, b, c)
+    if len(poly) >= 3:
+        colour = tuple(int(x) for x in np.clip(np.rint(scene.ground_rgb), 0, 255))
+        cv2.fillConvexPoly(img, np.rint(poly * 16).astype(np.int32), colour, cv2.LINE_8, 4)
 
 
 def render_rgb(scene, T_world_cam, intr=ACUSENSE_RGB, noise_std=0.0, blur_sigma=0.0, rng=None):
     """RGB image (H, W, 3) uint8 of the scene from T_world_cam; noise_std in grey levels,
-    blur_sigma (Gaussian) in pixels."""
+    blur_sigma (Gaussian) in pixels. For a stream of noisy frames of one pose render the clean
+    image once and add NoisePool noise per frame."""
     if noise_std < 0 or blur_sigma < 0:
         raise RenderError(f"noise_std = {noise_std}, blur_sigma = {blur_sigma}: must be >= 0")
     T_cam_world = invert(T_world_cam)
-    ground = _ground_mask(scene, T_world_cam, intr)
-    img = np.where(
-        ground[..., None],
-        np.asarray(scene.ground_rgb, np.float32),
-        np.asarray(scene.background_rgb, np.float32),
-    ).astype(np.float32)
+    img = np.empty((intr.height, intr.width, 3), np.uint8)
+    _fill_ground(img, scene, T_world_cam, intr)
     K = intr.K
     order = sorted(
         scene.planes,
         key=lambda p: (p.layer, -np.linalg.norm((T_cam_world @ p.T_world_plane)[:3, 3])),
     )
+    box = None  # union of the drawn planes' bounding boxes: what the blur has to cover
     for plane in order:
         H, corners = _plane_homography(plane, T_cam_world, K)
         if corners[:, 2].min() < 1e-3:
@@ -144,27 +173,50 @@ def render_rgb(scene, T_world_cam, intr=ACUSENSE_RGB, noise_std=0.0, blur_sigma=
         if x1 <= x0 or y1 <= y0:
             continue
         shift = np.array([[1.0, 0, -x0], [0, 1.0, -y0], [0, 0, 1]])
-        tex = np.dstack(
-            [plane.texture.astype(np.float32), np.ones(plane.texture.shape[:2], np.float32)]
-        )
-        warped = cv2.warpPerspective(
-            tex,
+        roi = img[y0:y1, x0:x1]
+        cv2.warpPerspective(
+            plane.texture_u8,
             shift @ H,
             (int(x1 - x0), int(y1 - y0)),
+            dst=roi,
             flags=cv2.INTER_LINEAR,
-            borderMode=cv2.BORDER_CONSTANT,
-            borderValue=0,
+            borderMode=cv2.BORDER_TRANSPARENT,
         )
-        alpha = warped[..., 3:]
-        roi = img[y0:y1, x0:x1]
-        roi += alpha * (warped[..., :3] - roi)
-    if blur_sigma > 0:
-        img = cv2.GaussianBlur(img, (0, 0), blur_sigma)
+        b = (x0, y0, x1, y1)
+        box = b if box is None else (*np.minimum(box[:2], b[:2]), *np.maximum(box[2:], b[2:]))
+    if blur_sigma > 0 and box is not None:
+        m = int(np.ceil(3 * blur_sigma)) + 2
+        x0, y0 = max(box[0] - m, 0), max(box[1] - m, 0)
+        x1, y1 = min(box[2] + m, intr.width), min(box[3] + m, intr.height)
+        img[y0:y1, x0:x1] = cv2.GaussianBlur(img[y0:y1, x0:x1], (0, 0), blur_sigma)
     if noise_std > 0:
-        rng = rng if rng is not None else np.random.default_rng()
-        img += np.float32(noise_std) * rng.standard_normal(img.shape, dtype=np.float32)
-        np.clip(img, 0, 255, out=img)
-    return cv2.convertScaleAbs(img)  # rounds and saturates to 0..255
+        img = add_noise(img, noise_std, rng)
+    return img
+
+
+class NoisePool:
+    """Gaussian pixel noise (std in grey levels, rounded to integers) from a precomputed pool.
+
+    Drawing 5.8 M normals per 1600x1200 frame costs more than the whole render; the pool holds
+    one frame's worth plus `spare` values and each frame takes a window at a random offset, so
+    consecutive frames get different noise (shifted by a random number of values)."""
+
+    def __init__(self, shape, noise_std, seed=0, spare=1 << 16):
+        if noise_std < 0:
+            raise RenderError(f"noise_std = {noise_std}: must be >= 0")
+        self.shape, self.size = tuple(shape), int(np.prod(shape))
+        self.noise_std = float(noise_std)
+        self.rng = np.random.default_rng(seed)
+        pool = self.rng.standard_normal(self.size + spare, dtype=np.float32) * self.noise_std
+        self.pool = np.clip(np.rint(pool), -127, 127).astype(np.int8)
+
+    def apply(self, image):
+        """A new uint8 image: image + noise, saturated to 0..255."""
+        if self.noise_std == 0:
+            return image.copy()
+        off = int(self.rng.integers(0, len(self.pool) - self.size + 1))
+        noise = self.pool[off : off + self.size].reshape(self.shape)
+        return cv2.add(image, noise, dtype=cv2.CV_8U)
 
 
 def add_noise(image, noise_std, rng=None):
@@ -176,28 +228,67 @@ def add_noise(image, noise_std, rng=None):
     return cv2.convertScaleAbs(np.clip(image.astype(np.float32) + noise, 0, 255))
 
 
+def plane_inverse_depth(T_cam_plane, intr):
+    """(a, b, c) of a TexturedPlane-like frame's x-y plane: 1 / z = a u + b v + c."""
+    n = T_cam_plane[:3, 2]
+    return inverse_depth_coefficients(n, float(n @ T_cam_plane[:3, 3]), intr)
+
+
+def _uv(intr):
+    return np.arange(intr.width, dtype=np.float32), np.arange(intr.height, dtype=np.float32)
+
+
+def ground_inverse_depth(scene, T_world_cam, intr):
+    """(H, W) float32 inverse z-depth [1/m] of the ground plane, 0 where the ray misses it."""
+    n = T_world_cam[:3, :3].T @ np.array([0.0, 0.0, 1.0])
+    d = scene.ground_z - T_world_cam[2, 3]  # the plane n . X = d in the camera frame
+    a, b, c = inverse_depth_coefficients(n, d, intr)
+    u, v = _uv(intr)
+    inv = np.float32(a) * u[None, :] + (np.float32(b) * v + np.float32(c))[:, None]
+    return np.maximum(inv, 0.0)
+
+
 def render_depth(scene, T_world_cam, intr=ACUSENSE_DEPTH, z_range=(0.2, 2.0)):
-    """z-depth (H, W) float32 [m] by ray-plane intersection; NaN outside z_range or no hit."""
-    rays = _rays(intr)
-    depth = _ground_depth(scene, T_world_cam, rays)
+    """z-depth (H, W) float32 [m] of the ground and the planes; NaN outside z_range or no hit.
+
+    The planes are the scene's rectangles (zero thickness); camera.depth_render renders solids."""
+    inv = ground_inverse_depth(scene, T_world_cam, intr)
     T_cam_world = invert(T_world_cam)
+    u, v = _uv(intr)
     for plane in scene.planes:
         T = T_cam_world @ plane.T_world_plane
-        n, o = T[:3, 2], T[:3, 3]
-        denom = rays @ n
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (n @ o) / denom
-        hit = rays * t[..., None] - o
-        local = hit @ T[:3, :2]
         w, h = plane.size
-        inside = (np.abs(local[..., 0]) <= w / 2) & (np.abs(local[..., 1]) <= h / 2) & (t > 0)
-        depth = np.where(inside & (t < depth), t, depth)
-    depth = np.where((depth >= z_range[0]) & (depth <= z_range[1]), depth, np.nan)
-    return depth.astype(np.float32)
+        corners = np.array([[-w, -h], [w, -h], [w, h], [-w, h]]) / 2 @ T[:3, :2].T + T[:3, 3]
+        if corners[:, 2].min() < 1e-3:
+            continue
+        px = corners @ intr.K.T
+        px = px[:, :2] / px[:, 2:]
+        x0, y0 = np.maximum(np.floor(px.min(axis=0)).astype(int), 0)
+        x1, y1 = np.minimum(np.ceil(px.max(axis=0)).astype(int) + 1, [intr.width, intr.height])
+        if x1 <= x0 or y1 <= y0:
+            continue
+        mask = np.zeros((y1 - y0, x1 - x0), np.uint8)
+        cv2.fillConvexPoly(mask, np.rint((px - [x0, y0]) * 16).astype(np.int32), 1, cv2.LINE_8, 4)
+        a, b, c = plane_inverse_depth(T, intr)
+        p = np.float32(a) * u[None, x0:x1] + (np.float32(b) * v[y0:y1] + np.float32(c))[:, None]
+        roi = inv[y0:y1, x0:x1]
+        np.copyto(roi, p, where=(mask > 0) & (p > roi))
+    return inverse_to_depth(inv, z_range)
+
+
+def inverse_to_depth(inv, z_range):
+    """z-depth (H, W) float32 [m] of an inverse depth image; NaN where 0 or outside z_range."""
+    with np.errstate(divide="ignore"):
+        depth = np.float32(1.0) / inv
+    depth[~((depth >= z_range[0]) & (depth <= z_range[1]))] = np.nan
+    return depth
 
 
 def depth_to_points(depth, intr):
     """Points (N, 3) [m] in the depth optical frame and their pixel index mask (H, W) bool."""
     valid = np.isfinite(depth)
-    rays = _rays(intr)
-    return rays[valid] * depth[valid][:, None], valid
+    vs, us = np.nonzero(valid)
+    z = depth[valid]
+    x = (us.astype(np.float32) - np.float32(intr.cx)) * (z / np.float32(intr.fx))
+    y = (vs.astype(np.float32) - np.float32(intr.cy)) * (z / np.float32(intr.fy))
+    return np.column_stack([x, y, z]), valid
