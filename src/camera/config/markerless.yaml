@@ -9,12 +9,15 @@
 #   position and yaw on the table plane), refined at half the cell and a tenth of the step.
 # icp_max_distance_mm: correspondence distance per ICP stage (coarse to fine), point-to-plane
 #   from the cloud to the model plus point-to-point both ways (docs/camera.md says why).
-# icp_iterations: per stage at most; stops early when the update is below 1e-4 mm / 1e-5 deg.
+# icp_iterations: per stage at most; a stage stops early when the update is below 1 um / 1e-4 deg.
 # max_rms_mm: refused when the point-to-plane RMS residual of the inliers is larger.
 # min_fitness: refused when fewer of the block's cloud points than this fraction have a model
 #   point within the last stage's distance.
-# min_overlap: refused when fewer of the model's visible top-face samples than this fraction
-#   have a cloud point within that distance (the block mostly occluded or out of view).
+# min_overlap: refused when fewer of the model's top-face samples than this fraction
+#   have a cloud point within that distance (the block mostly occluded or not all in view).
+# min_outline: refused when fewer of the model's outline samples (the top face's edges and the
+#   hole's mouth) than this fraction have a rim point of the cloud within that distance, facing
+#   the same way: edges out of view or occluded, or a match onto the wrong edges.
 # max_tilt_deg: refused when the registered top face is tilted more than this from the table.
 voxel_mm: 0.8
 table_band_mm: 2.0
@@ -26,5 +29,6 @@ icp_max_distance_mm: [4.0, 2.0, 1.0]
 icp_iterations: 15
 max_rms_mm: 0.5
 min_fitness: 0.6
-min_overlap: 0.6
+min_overlap: 0.85
+min_outline: 0.7
 max_tilt_deg: 3.0

@@ -6,6 +6,12 @@ camera_rgb_optical_frame / camera_depth_optical_frame in ~world_frame. Publishes
 /camera/rgb/image_raw (rgb8, 1600x1200) + camera_info at ~rgb_rate, /camera/depth/image_raw
 (REP 118: 32FC1 m or 16UC1 mm) + camera_info and /camera/cloud (xyz + rgb, depth frame) at
 ~depth_rate. A real camera needs no driver here: run its ROS driver and remap (docs/camera.md).
+
+Cost (issue 13): the clean images are rendered once per pose (the scene is static); a frame
+at a pose already seen costs its noise only, drawn from precomputed pools; the depth image
+shows the blocks as solids (the work block with its target hole, ~block_model) with the
+structured-light noise of ~depth_noise_config ('' = ideal sensor); the cloud is built only
+while someone subscribes to /camera/cloud.
 """
 
 import sys
@@ -16,16 +22,20 @@ import tf2_ros
 from sensor_msgs.msg import CameraInfo, Image, PointCloud2
 
 from camera import conversions
+from camera.block_solid import BlockModel, BlockModelError
+from camera.chain import CadConfig, ChainError
+from camera.depth_noise import DepthNoise, DepthNoiseError, DepthNoiseModel
+from camera.depth_render import render_solid_depth
 from camera.markers import MarkerConfig, MarkerConfigError
 from camera.sim_render import (
     ACUSENSE_DEPTH,
     ACUSENSE_RGB,
+    NoisePool,
     RenderError,
-    add_noise,
     depth_to_points,
-    render_depth,
     render_rgb,
 )
+from camera.sim_solids import world_solids
 from camera.sim_world import SimWorld, SimWorldError
 
 
@@ -47,6 +57,9 @@ def read_params():
         "blur_sigma": float(rospy.get_param("~blur_sigma", 0.5)),
         "depth_encoding": rospy.get_param("~depth_encoding", "32FC1"),
         "seed": int(rospy.get_param("~seed", 0)),
+        "block_model": rospy.get_param("~block_model"),
+        "cad_config": rospy.get_param("~cad_config"),
+        "depth_noise_config": rospy.get_param("~depth_noise_config", ""),
     }
     if p["driver"] != "sim":
         raise CameraNodeError(
@@ -69,7 +82,20 @@ class SimCamera:
     def __init__(self, p):
         self.p = p
         self.world = SimWorld.load(p["sim_world"], MarkerConfig.load(p["markers_config"]))
-        self.rng = np.random.default_rng(p["seed"])
+        cut_to_ws = CadConfig.load(p["cad_config"]).cut_to_ws_mm
+        self.faces = world_solids(
+            self.world, BlockModel.load(p["block_model"], cut_to_ws), cut_to_ws
+        )
+        noise = (
+            DepthNoiseModel.load(p["depth_noise_config"])
+            if p["depth_noise_config"]
+            else DepthNoiseModel.none()
+        )
+        shape = (ACUSENSE_DEPTH.height, ACUSENSE_DEPTH.width)
+        self.depth_noise = DepthNoise(noise, shape, seed=p["seed"] + 1)
+        self.rgb_noise = NoisePool(
+            (ACUSENSE_RGB.height, ACUSENSE_RGB.width, 3), p["noise_std"], p["seed"]
+        )
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.rgb_pub = rospy.Publisher("/camera/rgb/image_raw", Image, queue_size=2)
@@ -112,6 +138,8 @@ class SimCamera:
                 raise
 
     def _publish_rgb(self):
+        if self.rgb_pub.get_num_connections() + self.rgb_info_pub.get_num_connections() == 0:
+            return  # nobody looks (markerless mode runs no RGB_reader)
         T = self.camera_pose(self.p["rgb_frame"])
         if T is None:
             return
@@ -123,23 +151,25 @@ class SimCamera:
                 self.world.scene, T, ACUSENSE_RGB, blur_sigma=self.p["blur_sigma"]
             ),
         )
-        img = add_noise(clean, self.p["noise_std"], self.rng)
+        img = self.rgb_noise.apply(clean)
         self.rgb_pub.publish(conversions.numpy_to_image(img, "rgb8", self.p["rgb_frame"], stamp))
         self.rgb_info_pub.publish(conversions.camera_info(ACUSENSE_RGB, self.p["rgb_frame"], stamp))
 
     def _publish_depth(self):
+        pubs = (self.depth_pub, self.depth_info_pub, self.cloud_pub)
+        if sum(p.get_num_connections() for p in pubs) == 0:
+            return
         T = self.camera_pose(self.p["depth_frame"])
         if T is None:
             return
         stamp, frame = rospy.Time.now(), self.p["depth_frame"]
 
         def render(T):
-            depth = render_depth(self.world.scene, T, ACUSENSE_DEPTH)
-            colour = render_rgb(self.world.scene, T, ACUSENSE_DEPTH)
-            points, valid = depth_to_points(depth, ACUSENSE_DEPTH)
-            return depth, conversions.cloud_msg(points, colour[valid], frame, stamp)
+            depth, cos = render_solid_depth(self.world.scene, self.faces, T, ACUSENSE_DEPTH)
+            return depth, self.depth_noise.prepare(depth, cos)
 
-        depth, cloud = self._clean("depth", T, render)
+        clean, prepared = self._clean("depth", T, render)
+        depth = self.depth_noise.apply(clean, prepared)
         if self.p["depth_encoding"] == "16UC1":
             out = np.where(np.isfinite(depth), np.rint(depth * 1000.0), 0).astype(np.uint16)
         else:
@@ -148,8 +178,12 @@ class SimCamera:
             conversions.numpy_to_image(out, self.p["depth_encoding"], frame, stamp)
         )
         self.depth_info_pub.publish(conversions.camera_info(ACUSENSE_DEPTH, frame, stamp))
-        cloud.header.stamp = stamp
-        self.cloud_pub.publish(cloud)
+        if self.cloud_pub.get_num_connections() > 0:
+            colour = self._clean(
+                "cloud_colour", T, lambda T: render_rgb(self.world.scene, T, ACUSENSE_DEPTH)
+            )
+            points, valid = depth_to_points(depth, ACUSENSE_DEPTH)
+            self.cloud_pub.publish(conversions.cloud_msg(points, colour[valid], frame, stamp))
 
 
 def main():
@@ -158,7 +192,16 @@ def main():
         p = read_params()
         rospy.loginfo(f"camera_node: {p}")
         SimCamera(p)
-    except (CameraNodeError, MarkerConfigError, SimWorldError, RenderError, KeyError) as e:
+    except (
+        CameraNodeError,
+        MarkerConfigError,
+        SimWorldError,
+        RenderError,
+        BlockModelError,
+        ChainError,
+        DepthNoiseError,
+        KeyError,
+    ) as e:
         rospy.logfatal(f"camera_node: {e}")
         sys.exit(1)
     rospy.spin()

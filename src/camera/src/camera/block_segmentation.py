@@ -38,30 +38,27 @@ def voxel_downsample(points, voxel):
 
 
 def _ransac_plane(points, band, rng, iterations=300):
-    best, best_n = None, -1
+    """(n, d, inliers) of the plane with most points within band [m], normal within 30 deg of
+    world z (the table is level), refined by least squares; None when there is none."""
     sample = points[rng.choice(len(points), min(len(points), 4000), replace=False)]
-    for _ in range(iterations):
-        a, b, c = sample[rng.choice(len(sample), 3, replace=False)]
-        n = np.cross(b - a, c - a)
-        norm = np.linalg.norm(n)
-        if norm < 1e-9:
-            continue
-        n /= norm
-        if n[2] < 0:
-            n = -n
-        if n[2] < np.cos(np.radians(30)):
-            continue  # the table is level within 30 deg
-        count = int((np.abs(sample @ n - n @ a) < band).sum())
-        if count > best_n:
-            best, best_n = (n, float(n @ a)), count
-    if best is None:
+    tri = sample[rng.integers(0, len(sample), (iterations, 3))]
+    n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    norm = np.linalg.norm(n, axis=1)
+    ok = norm > 1e-9
+    n = n[ok] / norm[ok, None]
+    n *= np.sign(n[:, 2:3]) + (n[:, 2:3] == 0)
+    d = np.einsum("ij,ij->i", n, tri[ok, 0])
+    level = n[:, 2] > np.cos(np.radians(30))
+    if not level.any():
         return None
-    n, d = best
-    inl = points[np.abs(points @ n - d) < band]
+    n, d = n[level], d[level]
+    counts = (np.abs(sample @ n.T - d) < band).sum(axis=0)
+    best = int(np.argmax(counts))
+    inl = points[np.abs(points @ n[best] - d[best]) < band]
     centre = inl.mean(axis=0)
-    n = np.linalg.svd(inl - centre, full_matrices=False)[2][2]
-    n = n if n[2] > 0 else -n
-    return n, float(n @ centre), len(inl)
+    normal = np.linalg.svd(inl - centre, full_matrices=False)[2][2]
+    normal = normal if normal[2] > 0 else -normal
+    return normal, float(normal @ centre), len(inl)
 
 
 def fit_table(points, band, seed=0):
@@ -154,7 +151,8 @@ def coarse_pose(points, table, model, top_band, min_top_points, cell, yaw_step):
     B = _table_basis(n)
     flat = points @ B[:, :2]
     top2, other2 = flat[top], flat[~top & (height > -top_band)]
-    yaws = np.arange(0.0, 2 * np.pi, np.radians(yaw_step))
+    # The face is a rectangle: search half a turn, then refine both ways round (the hole decides).
+    yaws = np.arange(0.0, np.pi, np.radians(yaw_step))
     _, yaw, _ = _search(top2, other2, model, yaws, cell)
     fine = yaw + np.radians(np.arange(-yaw_step, yaw_step + 1e-9, yaw_step / 10))
     candidates = [_search(top2, other2, model, fine + flip, cell / 2) for flip in (0.0, np.pi)]

@@ -31,7 +31,8 @@ class IcpResult:
     T_world_block: np.ndarray
     rms: float  # point-to-plane RMS of the surface inliers [m]
     fitness: float  # fraction of the cloud points with a model point within the last distance
-    overlap: float  # fraction of the visible top-face samples with a cloud point within it
+    overlap: float  # fraction of the model's top-face samples with a cloud point within it
+    outline: float  # fraction of the model's outline samples with a rim point within it
     inliers: int
     iterations: int
 
@@ -108,12 +109,13 @@ class BlockIcp:
             return None
         Rw = _rotation(x[:3])
         dT = make_transform(Rw, c - Rw @ c + x[3:])
-        small = np.linalg.norm(x[3:]) < 1e-7 and np.linalg.norm(x[:3]) < np.radians(1e-5)
+        small = np.linalg.norm(x[3:]) < 1e-6 and np.linalg.norm(x[:3]) < np.radians(1e-4)
         return dT, small
 
     def score(self, T, d, top_visible):
         """IcpResult at T: RMS and fitness of the surface pairs within d, and the overlap of
-        the model's top-face samples top_visible (bool mask of surface samples)."""
+        the model's top face (top_visible: bool mask of the surface samples on it), which
+        counts a part out of every view as not seen."""
         p, q, n, ok = self._pairs(self.cloud, T, d, self.surface_tree, self.surface)
         res = np.einsum("ij,ij->i", n, p - q)
         rms = float(np.sqrt(np.mean(res**2))) if len(res) else np.inf
@@ -123,4 +125,12 @@ class BlockIcp:
         if len(top) and len(self.cloud):
             dist, _ = cKDTree(self.cloud).query(top, distance_upper_bound=d)
             overlap = float(np.isfinite(dist).mean())
-        return IcpResult(T, rms, fitness, overlap, int(ok.sum()), 0)
+        outline = 0.0
+        if len(self.rim):
+            q = self.outline[0] @ T[:3, :3].T + T[:3, 3]
+            m = self.outline[1] @ T[:3, :3].T
+            dist, idx = cKDTree(self.rim).query(q, distance_upper_bound=d)
+            ok = np.isfinite(dist)
+            ok[ok] = np.einsum("ij,ij->i", m[ok], self.rim_dirs[idx[ok]]) > 0.5
+            outline = float(ok.mean())
+        return IcpResult(T, rms, fitness, overlap, outline, int(ok.sum()), 0)

@@ -43,6 +43,7 @@ RANGES = {
     "max_rms_mm": (0.01, 10.0),
     "min_fitness": (0.0, 1.0),
     "min_overlap": (0.0, 1.0),
+    "min_outline": (0.0, 1.0),
     "max_tilt_deg": (0.1, 45.0),
 }
 
@@ -62,6 +63,7 @@ class RegistrationConfig:
     max_rms: float
     min_fitness: float
     min_overlap: float
+    min_outline: float
     max_tilt: float
 
     @classmethod
@@ -93,6 +95,7 @@ class RegistrationConfig:
             d["max_rms_mm"] * mm,
             float(d["min_fitness"]),
             float(d["min_overlap"]),
+            float(d["min_outline"]),
             np.radians(d["max_tilt_deg"]),
         )
 
@@ -117,22 +120,9 @@ class Registration:
     rms: float  # m
     fitness: float
     overlap: float
+    outline: float
     points: int  # fused points after the voxel filter
     seconds: float
-
-
-def _in_some_view(points, views, margin_px=2.0):
-    """(N,) bool: world points (N, 3) that project inside some view's image."""
-    seen = np.zeros(len(points), bool)
-    for v in views:
-        Ti = np.linalg.inv(v.T_world_cam)
-        pc = points @ Ti[:3, :3].T + Ti[:3, 3]
-        z = np.maximum(pc[:, 2], 1e-6)
-        u = v.intr.fx * pc[:, 0] / z + v.intr.cx
-        w = v.intr.fy * pc[:, 1] / z + v.intr.cy
-        ok = (u > margin_px) & (u < v.intr.width - 1 - margin_px) & (pc[:, 2] > 1e-3)
-        seen |= ok & (w > margin_px) & (w < v.intr.height - 1 - margin_px)
-    return seen
 
 
 class MarkerlessRegistration:
@@ -181,8 +171,7 @@ class MarkerlessRegistration:
         rim = rim_points(cloud[near & top], n, views, cfg.voxel)
         icp = BlockIcp(cloud[near], rim, self.surface, self.outline)
         T, _ = icp.run(T0, cfg.icp_max_distance, cfg.icp_iterations)
-        top_world = self.surface[0] @ T[:3, :3].T + T[:3, 3]
-        res = icp.score(T, cfg.icp_max_distance[-1], self.top & _in_some_view(top_world, views))
+        res = icp.score(T, cfg.icp_max_distance[-1], self.top)
         tilt = float(np.arccos(np.clip(T[:3, 2] @ n, -1.0, 1.0)))
         checks = (
             (
@@ -196,7 +185,13 @@ class MarkerlessRegistration:
             (
                 res.overlap < cfg.min_overlap,
                 f"overlap {res.overlap:.3f} < min_overlap "
-                f"{cfg.min_overlap:.3f} (the block mostly occluded or out of view?)",
+                f"{cfg.min_overlap:.3f}: the block is mostly occluded or not all in view",
+            ),
+            (
+                res.outline < cfg.min_outline,
+                f"outline {res.outline:.3f} < min_outline {cfg.min_outline:.3f}: the block's "
+                "edges are not where the cloud's are (not all in view, occluded, or a wrong "
+                "match)",
             ),
             (
                 tilt > cfg.max_tilt,
@@ -213,6 +208,7 @@ class MarkerlessRegistration:
             res.rms,
             res.fitness,
             res.overlap,
+            res.outline,
             len(cloud),
             time.perf_counter() - t0,
         )

@@ -4,6 +4,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from camera.block_solid import BlockModel, box_faces
 from camera.chain import CadConfig
@@ -118,23 +119,27 @@ def test_mostly_occluded_block_is_refused(model, registration):
 
 
 def test_bounds_are_configurable_and_named(model, cad):
-    d = {
-        "voxel_mm": 0.8,
-        "table_band_mm": 2.0,
-        "top_band_mm": 3.0,
-        "min_top_points": 1500,
-        "coarse_cell_mm": 2.0,
-        "coarse_yaw_step_deg": 2.0,
-        "icp_max_distance_mm": [4.0, 1.0],
-        "icp_iterations": 15,
-        "max_rms_mm": 0.01,
-        "min_fitness": 0.6,
-        "min_overlap": 0.6,
-        "max_tilt_deg": 3.0,
-    }
+    d = {**yaml.safe_load((CONFIG / "markerless.yaml").read_text()), "max_rms_mm": 0.01}
     strict = MarkerlessRegistration(model, cad.cut_to_ws_mm, RegistrationConfig.from_dict(d))
     T_true = block_pose(model)
     with pytest.raises(RegistrationError, match="RMS residual .* > max_rms_mm 0.010"):
         strict.register([view(block_faces(model, T_true), looking_down(T_true, model))])
     with pytest.raises(RegistrationError, match="min_overlap = 1.5: allowed range"):
         RegistrationConfig.from_dict({**d, "min_overlap": 1.5})
+
+
+def test_block_partly_out_of_view_is_refused_not_mismatched(model, registration, cad):
+    """From the marker mode's calibration pose the depth image cuts the work block off and
+    the divot block lies beside it at the same height: a wrong match must not pass."""
+    from camera.markers import MarkerConfig
+    from camera.sim_solids import world_solids
+    from camera.sim_world import SimWorld
+
+    world = SimWorld.load(CONFIG / "sim_world.yaml", MarkerConfig.load(CONFIG / "markers.yaml"))
+    faces = world_solids(world, model, cad.cut_to_ws_mm)
+    mid = (world.T_world_divot_marker[:3, 3] + world.T_world_work_marker[:3, 3]) / 2
+    T_cam = make_transform(rot_x(np.pi), mid + [-0.025, 0.0, 0.25])
+    depth, cos = render_solid_depth(world.scene, faces, T_cam, ACUSENSE_DEPTH)
+    v = View(depth_to_points(depth, ACUSENSE_DEPTH)[0], T_cam, ACUSENSE_DEPTH)
+    with pytest.raises(RegistrationError, match="not all in view"):
+        registration.register([v])
