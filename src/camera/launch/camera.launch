@@ -1,7 +1,7 @@
 <launch>
   <!-- Vision side (thesis 6.3): camera driver, RGB_reader.py, computation.py, PointCloud_reader.py. -->
   <arg name="driver" default="sim" doc="sim: simulated Acusense rendering config/sim_world.yaml from tf; real: start no driver here, run the camera's own ROS driver and set rgb_image/rgb_info"/>
-  <arg name="camera_calibration" default="true" doc="true: camera mode (T_DIVOT^CUT measured by RGB_reader); false: CAD mode (65 mm along x)"/>
+  <arg name="camera_calibration" default="true" doc="true: camera mode (T_DIVOT^CUT measured by RGB_reader); false: CAD mode (65 mm along x); markerless: the block model registered to the depth images (no markers, no RGB_reader; computation.py serves /camera/calibrate)"/>
   <arg name="markers_config" default="$(find camera)/config/markers.yaml" doc="marker dictionary, ids, side lengths [mm]"/>
   <arg name="sim_world" default="$(find camera)/config/sim_world.yaml" doc="ground truth of the simulated scene [mm, deg]"/>
   <arg name="kuka_t_qr" default="$(find camera)/config/kukaTqr.csv" doc="T_KUKA^DIVOT, 4x4 mm (calibrate_fixed_point.py)"/>
@@ -16,6 +16,10 @@
   <arg name="continuous" default="false" doc="RGB_reader: publish /camera/relative_pose every ~frames frames (else on /camera/calibrate)"/>
   <arg name="calibrate_at_start" default="true" doc="computation.py calls /camera/calibrate at start (camera mode); false when something else (kuka_test.py at the calibration pose) calls it"/>
   <arg name="cloud_folder" default="" doc="PointCloud_reader .ply folder; empty: $ROS_HOME/clouds"/>
+  <arg name="block_model" default="$(find camera)/config/block_model.yaml" doc="the work block's CAD solid [mm] (sim depth rendering, markerless registration)"/>
+  <arg name="depth_noise_config" default="$(find camera)/config/depth_noise.yaml" doc="sim structured-light depth noise [mm, deg]; empty: an ideal depth sensor"/>
+  <arg name="markerless_config" default="$(find camera)/config/markerless.yaml" doc="markerless registration: segmentation, ICP and the bounds a registration must meet [mm, deg]"/>
+  <arg name="markerless_frames" default="3" doc="depth images fused per markerless calibration when /camera/calibrate asks for 0, 1..30"/>
 
   <node if="$(eval driver == 'sim')" pkg="camera" type="camera_node.py" name="camera_node" output="screen" required="true">
     <param name="driver" value="$(arg driver)"/>
@@ -25,9 +29,12 @@
     <param name="rgb_rate" value="$(arg rgb_rate)"/>
     <param name="depth_rate" value="$(arg depth_rate)"/>
     <param name="blur_sigma" value="$(arg blur_sigma)"/>
+    <param name="block_model" value="$(arg block_model)"/>
+    <param name="cad_config" value="$(arg cad_config)"/>
+    <param name="depth_noise_config" value="$(arg depth_noise_config)"/>
   </node>
 
-  <node pkg="camera" type="RGB_reader.py" name="RGB_reader" output="screen" required="true">
+  <node if="$(eval camera_calibration != 'markerless')" pkg="camera" type="RGB_reader.py" name="RGB_reader" output="screen" required="true">
     <remap from="image" to="$(arg rgb_image)"/>
     <remap from="camera_info" to="$(arg rgb_info)"/>
     <param name="markers_config" value="$(arg markers_config)"/>
@@ -40,6 +47,9 @@
     <param name="cad_config" value="$(arg cad_config)"/>
     <param name="output_csv" value="$(arg output_csv)"/>
     <param name="calibrate_at_start" value="$(arg calibrate_at_start)"/>
+    <param name="block_model" value="$(arg block_model)"/>
+    <param name="markerless_config" value="$(arg markerless_config)"/>
+    <param name="markerless_frames" value="$(arg markerless_frames)"/>
   </node>
 
   <node pkg="camera" type="PointCloud_reader.py" name="PointCloud_reader" output="screen">

@@ -41,8 +41,8 @@ class WsCenterTest(unittest.TestCase):
     def test_ws_center_against_ground_truth(self):
         p = self.ws_center()
         error = np.linalg.norm(p - self.truth)
-        if self.mode == "camera":
-            self.assertLess(error, 0.5e-3, f"camera mode {p} vs truth {self.truth}")
+        if self.mode in ("camera", "markerless"):
+            self.assertLess(error, 0.5e-3, f"{self.mode} mode {p} vs truth {self.truth}")
         else:
             # CAD mode is off by what the sim world sets: its blocks are not where CAD says.
             cad = mm_to_m(compute_chain(read_matrix(CONFIG / "kukaTqr.csv"), self.cad).T_kuka_ws)[
@@ -54,9 +54,18 @@ class WsCenterTest(unittest.TestCase):
         np.testing.assert_allclose(read_matrix(self.output_csv)[:3, 3] / 1000.0, p, atol=1e-5)
 
     def test_markers_and_cloud_are_published(self):
+        if self.mode == "markerless":
+            self.assertNotIn("/camera/markers", dict(rospy.get_published_topics()))
+        else:
+            self.check_markers()
+        self.check_cloud()
+
+    def check_markers(self):
         markers = rospy.wait_for_message("/camera/markers", MarkerPoseArray, timeout=240.0)
         self.assertEqual(markers.header.frame_id, "camera_rgb_optical_frame")
         self.assertEqual(sorted(m.id for m in markers.markers), [0, 1])
+
+    def check_cloud(self):
         cloud = rospy.wait_for_message("/camera/cloud", PointCloud2, timeout=240.0)
         self.assertEqual(cloud.header.frame_id, "camera_depth_optical_frame")
         self.assertGreater(cloud.width * cloud.height, 100000)

@@ -7,6 +7,7 @@ import numpy as np
 from geometry_msgs.msg import Pose, PoseStamped, TransformStamped
 from sensor_msgs.msg import CameraInfo, Image, PointCloud2, PointField
 
+from camera.sim_render import Intrinsics
 from camera.transforms import make_transform, matrix_from_quaternion, quaternion_from_matrix
 
 
@@ -62,6 +63,25 @@ def image_to_numpy(msg):
     if msg.encoding == "bgr8":
         return img[..., ::-1].copy()
     return np.repeat(img, 3, axis=2) if c == 1 else img.copy()
+
+
+def depth_image_to_numpy(msg):
+    """(H, W) float32 z-depth [m], NaN = no return, of a 32FC1 [m] or 16UC1 [mm] Image (REP 118)."""
+    dtypes = {"32FC1": np.dtype("<f4"), "16UC1": np.dtype("<u2")}
+    if msg.encoding not in dtypes:
+        raise ConversionError(f"depth encoding {msg.encoding!r}: supported {sorted(dtypes)}")
+    dt = dtypes[msg.encoding].newbyteorder(">" if msg.is_bigendian else "<")
+    row = np.frombuffer(msg.data, np.uint8).reshape(msg.height, msg.step)
+    img = row[:, : msg.width * dt.itemsize].copy().view(dt).reshape(msg.height, msg.width)
+    if msg.encoding == "16UC1":
+        return np.where(img > 0, img.astype(np.float32) / 1000.0, np.nan).astype(np.float32)
+    return img.astype(np.float32)
+
+
+def intrinsics_of(msg):
+    """camera.sim_render.Intrinsics of a CameraInfo (its K; distortion is not modelled)."""
+    K = np.asarray(msg.K, dtype=float).reshape(3, 3)
+    return Intrinsics(int(msg.width), int(msg.height), K[0, 0], K[1, 1], K[0, 2], K[1, 2])
 
 
 def numpy_to_image(array, encoding, frame_id, stamp):
