@@ -16,7 +16,9 @@
        doc="sim (simulated Acusense rendering the sim world from tf) | real (run your camera's ROS driver, see docs/camera.md); default follows sim"/>
   <arg name="haptic_feedback" default="true" doc="prism and guide forces at start (viscosity is always on); /omni/set_feedback switches them"/>
   <arg name="camera_calibration" default="true"
-       doc="true: camera mode (move to the calibration pose, measure T_DIVOT^CUT with the markers); false: CAD mode (65 mm along x)"/>
+       doc="true: camera mode (move to the calibration pose, measure T_DIVOT^CUT with the markers); false: CAD mode (65 mm along x); markerless: move to markerless_calibration_position and register the block's CAD model to the depth images (no markers)"/>
+  <arg name="markerless_calibration_position" default="[679.5, -234.6, 209.2]"
+       doc="camera_calibration:=markerless: tool-tip position [mm] in iiwa_link_0 (tool facing down) at which the depth camera is 0.32 m above the CAD place of the work block and sees all of it (docs/camera.md)"/>
   <arg name="rviz" default="$(eval optenv('DISPLAY', '') != '')" doc="open the three rviz views (default: when a display exists)"/>
   <arg name="operator" default="false" doc="true: the simulated operator (sim_operator.py) does the task on the simulated handle"/>
   <arg name="kuka_config" default="$(find kuka)/config/kuka_params_rt.yaml" doc="kuka_params_rt.yaml (thesis Table 3)"/>
@@ -34,7 +36,7 @@
     <arg name="config" value="$(arg kuka_config)"/>
     <arg name="ws_center_source" value="topic"/>
     <arg name="follow_main_loop" value="true"/>
-    <arg name="calibration_position" value="$(eval 'config' if arg('camera_calibration') else '')"/>
+    <arg name="calibration_position" value="$(eval arg('markerless_calibration_position') if arg('camera_calibration') == 'markerless' else 'config' if arg('camera_calibration') else '')"/>
     <arg name="publish_commands" value="$(arg publish_commands)"/>
   </include>
 
