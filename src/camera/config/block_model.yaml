@@ -14,5 +14,5 @@ top_mm: [-27.0, 95.0, -32.0, 32.0]
 height_mm: 88.8575
 hole_diameter_mm: 5.0
 hole_depth_mm: 10.0
-hole_segments: 32
+hole_segments: 16
 sample_spacing_mm: 1.0

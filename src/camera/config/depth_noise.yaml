@@ -5,7 +5,8 @@
 #   sigma(z) = sigma_at_1m * z^2, 0.16 mm at the calibration pose's 0.25 m (the thesis: an
 #   accuracy "down to the millimetre"; close-range structured light is of this order).
 # max_incidence_deg: no return where the ray meets the surface more obliquely than this.
-# grazing_ramp_deg: the dropout probability rises from 0 to 1 over [max - ramp, max].
+# grazing_ramp_deg: the dropout probability rises from 0 to 1 over [max - ramp, max] (linear
+#   in the cosine of the incidence angle).
 # edge_jump_mm: a depth step between neighbouring pixels larger than this is an edge.
 # edge_width_px: pixels on each side of an edge that may drop out (projector shadow, mixing).
 # edge_dropout: their probability of no return.

@@ -16,6 +16,7 @@ while someone subscribes to /camera/cloud.
 
 import sys
 
+import cv2
 import numpy as np
 import rospy
 import tf2_ros
@@ -188,6 +189,9 @@ class SimCamera:
 
 def main():
     rospy.init_node("camera_node")
+    # One OpenCV thread: the frames are small jobs, and a second thread costs more CPU in
+    # hand-over than it saves on a 2-core machine that also runs the haptic loop.
+    cv2.setNumThreads(1)
     try:
         p = read_params()
         rospy.loginfo(f"camera_node: {p}")

@@ -99,20 +99,22 @@ class DepthNoise:
     def prepare(self, depth, cos_incidence):
         """Per-pose (sigma (H, W) [m], dropout probability (H, W)) of a clean depth image."""
         m = self.model
-        z = np.nan_to_num(depth, nan=0.0)
-        sigma = np.float32(m.sigma_at_1m) * z * z
-        angle = np.arccos(np.clip(cos_incidence, 0.0, 1.0))
-        start = m.max_incidence - m.grazing_ramp
-        if m.grazing_ramp > 0:
-            graze = np.clip((angle - start) / m.grazing_ramp, 0.0, 1.0)
-        else:
-            graze = (angle > m.max_incidence).astype(np.float32)
-        keep = (1.0 - m.random_dropout) * (1.0 - graze)
+        sigma = np.square(depth) * np.float32(m.sigma_at_1m)  # NaN where no return: dropped
+        # The ramp is linear in the cosine (no arccos per pixel): 0 at max - ramp, 1 at max.
+        c_hi = np.float32(np.cos(m.max_incidence - m.grazing_ramp))
+        c_lo = np.float32(np.cos(m.max_incidence))
+        keep = np.subtract(c_hi, cos_incidence, dtype=np.float32)
+        keep *= np.float32(1.0 / max(c_hi - c_lo, 1e-6))
+        np.clip(keep, 0.0, 1.0, out=keep)
+        np.subtract(
+            np.float32(1.0 - m.random_dropout), keep * np.float32(1.0 - m.random_dropout), out=keep
+        )
         if m.edge_dropout > 0 and m.edge_width_px > 0:
             edges = edge_mask(depth, m.edge_jump, m.edge_width_px)
-            keep = np.where(edges, keep * (1.0 - m.edge_dropout), keep)
-        p_drop = np.where(np.isfinite(depth), 1.0 - keep, 1.0).astype(np.float32)
-        return sigma.astype(np.float32), p_drop
+            np.multiply(keep, np.float32(1.0 - m.edge_dropout), out=keep, where=edges)
+        p_drop = np.subtract(np.float32(1.0), keep, out=keep)
+        np.copyto(p_drop, np.float32(1.0), where=~np.isfinite(depth))
+        return sigma, p_drop
 
     def _window(self, pool):
         off = int(self.rng.integers(0, len(pool) - self.size + 1))

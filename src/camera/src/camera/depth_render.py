@@ -22,15 +22,27 @@ from camera.transforms import invert
 
 
 @functools.lru_cache(maxsize=4)
-def unit_rays(intr):
-    """Unit rays (H, W, 3) float32 through every pixel centre (read-only, cached)."""
+def inverse_ray_norms(intr):
+    """1 / |ray| (H, W) float32 of the z = 1 rays through every pixel centre (cached)."""
     u = (np.arange(intr.width, dtype=np.float32) - np.float32(intr.cx)) / np.float32(intr.fx)
     v = (np.arange(intr.height, dtype=np.float32) - np.float32(intr.cy)) / np.float32(intr.fy)
-    rays = np.empty((intr.height, intr.width, 3), np.float32)
-    rays[..., 0], rays[..., 1], rays[..., 2] = u[None, :], v[:, None], 1.0
-    rays /= np.linalg.norm(rays, axis=-1, keepdims=True)
-    rays.setflags(write=False)
-    return rays
+    inv = 1.0 / np.sqrt(u[None, :] ** 2 + v[:, None] ** 2 + 1.0)
+    inv.setflags(write=False)
+    return inv.astype(np.float32)
+
+
+def _affine(coeffs, u, v):
+    a, b, c = (np.float32(x) for x in coeffs)
+    return a * u[None, :] + (b * v + c)[:, None]
+
+
+def _ray_dot(n, intr):
+    """(a, b, c) with n . ray(u, v) = a u + b v + c for the z = 1 ray of pixel (u, v)."""
+    return (
+        n[0] / intr.fx,
+        n[1] / intr.fy,
+        n[2] - n[0] * intr.cx / intr.fx - n[1] * intr.cy / intr.fy,
+    )
 
 
 def _fill(shape, poly_px, holes_px, origin):
@@ -45,13 +57,14 @@ def render_solid_depth(scene, faces, T_world_cam, intr=ACUSENSE_DEPTH, z_range=(
     """(depth, cos_incidence): z-depth (H, W) float32 [m] (NaN: no hit or outside z_range) of
     the ground and the faces, and |cos| of the incidence angle (H, W) float32 (0 where no hit)."""
     inv = ground_inverse_depth(scene, T_world_cam, intr)
-    ids = np.where(inv > 0, 0, -1).astype(np.int16)
     T_cam_world = invert(T_world_cam)
     R, t = T_cam_world[:3, :3], T_cam_world[:3, 3]
     cam = T_world_cam[:3, 3]
-    normals = [R[:, 2]]  # the ground's normal (world z) in the camera
     u = np.arange(intr.width, dtype=np.float32)
     v = np.arange(intr.height, dtype=np.float32)
+    inv_norm = inverse_ray_norms(intr)
+    cos = np.abs(_affine(_ray_dot(R[:, 2], intr), u, v)) * inv_norm  # the ground's
+    cos[inv <= 0] = 0.0
     K = intr.K
     for face in faces:
         if face.normal @ (cam - face.polygon[0]) <= 0:
@@ -67,20 +80,15 @@ def render_solid_depth(scene, faces, T_world_cam, intr=ACUSENSE_DEPTH, z_range=(
             continue
         holes = []
         for h in face.holes:
-            hc = h @ R.T + t
-            hp = hc @ K.T
+            hp = (h @ R.T + t) @ K.T
             holes.append(hp[:, :2] / hp[:, 2:])
         mask = _fill((y1 - y0, x1 - x0), px, holes, np.array([x0, y0]))
         n = R @ face.normal
-        a, b, c = inverse_depth_coefficients(n, float(n @ pc[0]), intr)
-        p = np.float32(a) * u[None, x0:x1] + (np.float32(b) * v[y0:y1] + np.float32(c))[:, None]
+        uu, vv = u[x0:x1], v[y0:y1]
+        p = _affine(inverse_depth_coefficients(n, float(n @ pc[0]), intr), uu, vv)
         roi = inv[y0:y1, x0:x1]
         closer = mask & (p > roi)
-        roi[closer] = p[closer]
-        ids[y0:y1, x0:x1][closer] = len(normals)
-        normals.append(n)
-    normals = np.asarray(normals, np.float32)
-    hit = ids >= 0
-    cos = np.zeros(ids.shape, np.float32)
-    cos[hit] = np.abs(np.einsum("ij,ij->i", unit_rays(intr)[hit], normals[ids[hit]]))
+        np.copyto(roi, p, where=closer)
+        c = np.abs(_affine(_ray_dot(n, intr), uu, vv)) * inv_norm[y0:y1, x0:x1]
+        np.copyto(cos[y0:y1, x0:x1], c, where=closer)
     return inverse_to_depth(inv, z_range), cos

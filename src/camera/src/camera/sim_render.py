@@ -7,13 +7,15 @@ texture's columns and y along its rows upwards (the ArUco marker convention, z o
 Colour (cheap enough for 15 Hz at 1600x1200 on one core, issue 13): the ground is a half-plane
 of the image filled as a polygon; each plane is warped into the view by one homography
 (cv2.warpPerspective of its uint8 texture, straight into its bounding box of the image with a
-transparent border), drawn by layer then far to near; the blur runs over the planes' bounding
-box only (the ground is uniform). Noise comes from a precomputed pool (NoisePool). Depth: the
-inverse depth of a plane is affine in the pixel coordinates, so each plane costs one
-multiply-add over its bounding box (camera.depth_render adds solids and the noise model).
+transparent border; a plane of one colour is an antialiased polygon fill), drawn by layer then
+far to near; the blur runs over the textured planes' bounding boxes only (the rest is
+uniform). Noise comes from a precomputed pool (NoisePool). Depth: the inverse depth of a
+plane is affine in the pixel coordinates, so each plane costs one multiply-add over its
+bounding box (camera.depth_render adds solids and the noise model).
 Images are (H, W, 3) uint8 RGB, depth (H, W) float32 in m (NaN = no return).
 """
 
+import functools
 from dataclasses import dataclass
 
 import cv2
@@ -65,8 +67,11 @@ class TexturedPlane:
     layer: int = 0  # drawn by layer, then far to near: decals (markers) on layer 1
 
     def __post_init__(self):
-        # One uint8 copy, contiguous, for the warp (textures are given as floats or uint8).
+        # One uint8 copy, contiguous, for the warp (textures are given as floats or uint8); a
+        # plane of one colour is filled as a polygon instead of warped.
         self.texture_u8 = np.ascontiguousarray(np.clip(np.rint(self.texture), 0, 255), np.uint8)
+        flat = self.texture_u8.reshape(-1, self.texture_u8.shape[-1])
+        self.uniform = tuple(int(c) for c in flat[0]) if (flat == flat[0]).all() else None
 
 
 @dataclass
@@ -129,6 +134,17 @@ def _clip_half_plane(poly, a, b, c):
     return np.array(out)
 
 
+@functools.lru_cache(maxsize=8)
+def _solid_image(rgb, height, width):
+    """A read-only (H, W, 3) uint8 image of one colour: copying it beats numpy's broadcast
+    fill (an inner loop of 3) by an order of magnitude."""
+    img = np.empty((height, width, 3), np.uint8)
+    img[0] = rgb
+    img[1:] = img[0]
+    img.setflags(write=False)
+    return img
+
+
 def _fill_ground(img, scene, T_world_cam, intr):
     """Ground colour where the pixel's ray meets the ground plane in front, background elsewhere."""
     n = T_world_cam[:3, :3].T @ np.array([0.0, 0.0, 1.0])  # world z in the camera
@@ -136,15 +152,22 @@ def _fill_ground(img, scene, T_world_cam, intr):
     # The ray through (u, v) meets the ground in front when h * (n . ray) > 0: a half-plane.
     a, b = h * n[0] / intr.fx, h * n[1] / intr.fy
     c = h * (n[2] - n[0] * intr.cx / intr.fx - n[1] * intr.cy / intr.fy)
-    img[:] = np.asarray(scene.background_rgb, np.uint8)
+
+    def colour(rgb):
+        return tuple(int(x) for x in np.clip(np.rint(rgb), 0, 255))
+
     rect = np.array(
         [[-0.5, -0.5], [intr.width - 0.5, -0.5], [intr.width - 0.5, intr.height - 0.5]]
         + [[-0.5, intr.height - 0.5]]
     )
+    if (rect @ np.array([a, b]) + c > 0).all():  # all ground (looking down)
+        np.copyto(img, _solid_image(colour(scene.ground_rgb), intr.height, intr.width))
+        return
+    np.copyto(img, _solid_image(colour(scene.background_rgb), intr.height, intr.width))
     poly = _clip_half_plane(rect, a, b, c)
     if len(poly) >= 3:
-        colour = tuple(int(x) for x in np.clip(np.rint(scene.ground_rgb), 0, 255))
-        cv2.fillConvexPoly(img, np.rint(poly * 16).astype(np.int32), colour, cv2.LINE_8, 4)
+        ground = colour(scene.ground_rgb)
+        cv2.fillConvexPoly(img, np.rint(poly * 16).astype(np.int32), ground, cv2.LINE_8, 4)
 
 
 def render_rgb(scene, T_world_cam, intr=ACUSENSE_RGB, noise_std=0.0, blur_sigma=0.0, rng=None):
@@ -161,7 +184,7 @@ def render_rgb(scene, T_world_cam, intr=ACUSENSE_RGB, noise_std=0.0, blur_sigma=
         scene.planes,
         key=lambda p: (p.layer, -np.linalg.norm((T_cam_world @ p.T_world_plane)[:3, 3])),
     )
-    box = None  # union of the drawn planes' bounding boxes: what the blur has to cover
+    boxes = []  # textured planes' bounding boxes: what the blur has to cover
     for plane in order:
         H, corners = _plane_homography(plane, T_cam_world, K)
         if corners[:, 2].min() < 1e-3:
@@ -171,6 +194,11 @@ def render_rgb(scene, T_world_cam, intr=ACUSENSE_RGB, noise_std=0.0, blur_sigma=
         x0, y0 = np.maximum(np.floor(px.min(axis=0)).astype(int) - 2, 0)
         x1, y1 = np.minimum(np.ceil(px.max(axis=0)).astype(int) + 3, [intr.width, intr.height])
         if x1 <= x0 or y1 <= y0:
+            continue
+        if plane.uniform is not None:
+            cv2.fillConvexPoly(
+                img, np.rint(px * 16).astype(np.int32), plane.uniform, cv2.LINE_AA, 4
+            )
             continue
         shift = np.array([[1.0, 0, -x0], [0, 1.0, -y0], [0, 0, 1]])
         roi = img[y0:y1, x0:x1]
@@ -182,12 +210,17 @@ def render_rgb(scene, T_world_cam, intr=ACUSENSE_RGB, noise_std=0.0, blur_sigma=
             flags=cv2.INTER_LINEAR,
             borderMode=cv2.BORDER_TRANSPARENT,
         )
-        b = (x0, y0, x1, y1)
-        box = b if box is None else (*np.minimum(box[:2], b[:2]), *np.maximum(box[2:], b[2:]))
-    if blur_sigma > 0 and box is not None:
-        m = int(np.ceil(3 * blur_sigma)) + 2
-        x0, y0 = max(box[0] - m, 0), max(box[1] - m, 0)
-        x1, y1 = min(box[2] + m, intr.width), min(box[3] + m, intr.height)
+        boxes.append((x0, y0, x1, y1))
+    # The optics' blur matters where there is texture (the markers' corners); one-colour
+    # planes are drawn antialiased (LINE_AA), so their edges are already soft.
+    m = int(np.ceil(3 * blur_sigma)) + 2
+    for x0, y0, x1, y1 in boxes if blur_sigma > 0 else ():
+        x0, y0, x1, y1 = (
+            max(x0 - m, 0),
+            max(y0 - m, 0),
+            min(x1 + m, intr.width),
+            min(y1 + m, intr.height),
+        )
         img[y0:y1, x0:x1] = cv2.GaussianBlur(img[y0:y1, x0:x1], (0, 0), blur_sigma)
     if noise_std > 0:
         img = add_noise(img, noise_std, rng)
