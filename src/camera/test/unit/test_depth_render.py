@@ -123,3 +123,21 @@ def test_noise_pool_frames_are_gaussian_and_differ():
     assert a.std() == pytest.approx(2.0, rel=0.1) and abs(a.mean()) < 0.05
     assert (a != b).mean() > 0.5
     assert (pool.apply(np.full_like(img, 255)) <= 255).all()  # saturates, no wrap-around
+
+
+def test_depth_images_read_back_in_both_encodings():
+    """camera_node's 32FC1 (m) and 16UC1 (mm, 0 = no return) images, as computation reads them."""
+    import rospy
+
+    from camera import conversions
+
+    depth = np.array([[0.25, np.nan], [0.339, 1.0]], np.float32)
+    msg = conversions.numpy_to_image(depth, "32FC1", "d", rospy.Time(0))
+    np.testing.assert_array_equal(conversions.depth_image_to_numpy(msg), depth)
+    mm = np.where(np.isfinite(depth), np.rint(depth * 1000), 0).astype(np.uint16)
+    back = conversions.depth_image_to_numpy(
+        conversions.numpy_to_image(mm, "16UC1", "d", rospy.Time(0))
+    )
+    assert np.isnan(back[0, 1]) and back[1, 0] == pytest.approx(0.339, abs=1e-6)
+    info = conversions.camera_info(ACUSENSE_DEPTH, "d", rospy.Time(0))
+    assert conversions.intrinsics_of(info) == ACUSENSE_DEPTH
