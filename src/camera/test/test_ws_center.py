@@ -73,7 +73,9 @@ class WsCenterTest(unittest.TestCase):
         res = rospy.ServiceProxy("/camera/save_cloud", SaveCloud)(filename="test.ply")
         self.assertTrue(res.success, res.message)
         self.assertTrue(os.path.isfile(res.path))
-        self.assertEqual(res.points, cloud.width * cloud.height)
+        # The depth noise drops different pixels in each frame: the saved cloud is a later one.
+        n = cloud.width * cloud.height
+        self.assertLess(abs(res.points - n), 0.02 * n, f"saved {res.points} vs received {n}")
 
 
 if __name__ == "__main__":
