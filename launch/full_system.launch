@@ -23,7 +23,7 @@
   <arg name="operator" default="false" doc="true: the simulated operator (sim_operator.py) does the task on the simulated handle"/>
   <arg name="kuka_config" default="$(find kuka)/config/kuka_params_rt.yaml" doc="kuka_params_rt.yaml (thesis Table 3)"/>
   <arg name="output_dir" default="$(optenv ROS_HOME /tmp)" doc="where computation.py writes KukaTWS.csv for this run (mm)"/>
-  <arg name="camera_rgb_rate" default="15.0" doc="simulated camera RGB rate [Hz] (Acusense 15); a 1600x1200 frame costs ~17 ms of CPU while the camera moves, ~4 ms while it stands (docs/benchmarks.md)"/>
+  <arg name="camera_rgb_rate" default="15.0" doc="simulated camera RGB rate [Hz] (Acusense 15); a 1600x1200 frame costs about 20 ms of CPU while the camera moves, about 5 ms while it stands (docs/benchmarks.md)"/>
   <arg name="camera_depth_rate" default="10.0" doc="simulated depth and point-cloud rate [Hz] (Acusense 10)"/>
   <arg name="omni_required" default="true" doc="false: the system keeps running when omni_node ends (the robot's watchdog takes it home)"/>
   <arg name="publish_commands" default="false" doc="true: publish /kuka/command and /sim_iiwa/command for the latency report"/>
