@@ -1,7 +1,7 @@
 <launch>
   <!-- The whole platform of the thesis (chapters 4, 6, 7): robot, haptic station, camera.
-       Sequence: camera calibration at the calibration pose (camera_calibration:=true) or the
-       CAD values -> workspace centre (/kuka/ws_center, KukaTWS.csv) and home pose -> robot PTP
+       Sequence: camera calibration at the calibration pose (camera_calibration:=true, or
+       markerless: the block model registered to the depth images) or the CAD values -> workspace centre (/kuka/ws_center, KukaTWS.csv) and home pose -> robot PTP
        home while the haptic handle is held at its origin (HOMING) -> MAIN_LOOP when the user
        presses button 1. Everything is simulated by default; real hardware is chosen here. -->
   <arg name="sim" default="true"
@@ -16,12 +16,14 @@
        doc="sim (simulated Acusense rendering the sim world from tf) | real (run your camera's ROS driver, see docs/camera.md); default follows sim"/>
   <arg name="haptic_feedback" default="true" doc="prism and guide forces at start (viscosity is always on); /omni/set_feedback switches them"/>
   <arg name="camera_calibration" default="true"
-       doc="true: camera mode (move to the calibration pose, measure T_DIVOT^CUT with the markers); false: CAD mode (65 mm along x)"/>
+       doc="true: camera mode (move to the calibration pose, measure T_DIVOT^CUT with the markers); false: CAD mode (65 mm along x); markerless: move to markerless_calibration_position and register the block's CAD model to the depth images (no markers)"/>
+  <arg name="markerless_calibration_position" default="[679.5, -234.6, 209.2]"
+       doc="camera_calibration:=markerless: tool-tip position [mm] in iiwa_link_0 (tool facing down) at which the depth camera is 0.32 m above the CAD place of the work block and sees all of it (docs/camera.md)"/>
   <arg name="rviz" default="$(eval optenv('DISPLAY', '') != '')" doc="open the three rviz views (default: when a display exists)"/>
   <arg name="operator" default="false" doc="true: the simulated operator (sim_operator.py) does the task on the simulated handle"/>
   <arg name="kuka_config" default="$(find kuka)/config/kuka_params_rt.yaml" doc="kuka_params_rt.yaml (thesis Table 3)"/>
   <arg name="output_dir" default="$(optenv ROS_HOME /tmp)" doc="where computation.py writes KukaTWS.csv for this run (mm) and the recorder its bags"/>
-  <arg name="camera_rgb_rate" default="15.0" doc="simulated camera RGB rate [Hz] (Acusense 15); each moving 1600x1200 frame costs ~0.3 s of CPU in Python"/>
+  <arg name="camera_rgb_rate" default="15.0" doc="simulated camera RGB rate [Hz] (Acusense 15); a 1600x1200 frame costs about 20 ms of CPU while the camera moves, about 5 ms while it stands (docs/benchmarks.md)"/>
   <arg name="camera_depth_rate" default="10.0" doc="simulated depth and point-cloud rate [Hz] (Acusense 10)"/>
   <arg name="omni_required" default="true" doc="false: the system keeps running when omni_node ends (the robot's watchdog takes it home)"/>
   <arg name="publish_commands" default="false" doc="true: publish /kuka/command and /sim_iiwa/command for the latency report"/>
@@ -45,7 +47,7 @@
     <arg name="config" value="$(arg kuka_config)"/>
     <arg name="ws_center_source" value="topic"/>
     <arg name="follow_main_loop" value="true"/>
-    <arg name="calibration_position" value="$(eval 'config' if arg('camera_calibration') else '')"/>
+    <arg name="calibration_position" value="$(eval arg('markerless_calibration_position') if arg('camera_calibration') == 'markerless' else 'config' if arg('camera_calibration') else '')"/>
     <arg name="publish_commands" value="$(arg publish_commands)"/>
   </include>
 
