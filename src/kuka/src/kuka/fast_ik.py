@@ -30,6 +30,7 @@ from kuka.kinematics import (
     TOL_POSITION,
     TOL_ROTATION,
 )
+from kuka.small_linalg import solve as _solve
 
 
 @accel.jit
@@ -119,34 +120,6 @@ def _rotation_vector(R):
     if s < 1e-300:
         return np.zeros(3)
     return math.atan2(0.5 * s, cos_angle) * v / s
-
-
-@accel.jit
-def _solve(A, b):
-    """x with A x = b (m x m), Gaussian elimination with partial pivoting (as LAPACK gesv)."""
-    m = b.shape[0]
-    M = A.copy()
-    x = b.copy()
-    for k in range(m):
-        p = k
-        for r in range(k + 1, m):
-            if abs(M[r, k]) > abs(M[p, k]):
-                p = r
-        if p != k:
-            for c in range(m):
-                M[k, c], M[p, c] = M[p, c], M[k, c]
-            x[k], x[p] = x[p], x[k]
-        for r in range(k + 1, m):
-            f = M[r, k] / M[k, k]
-            for c in range(k, m):
-                M[r, c] -= f * M[k, c]
-            x[r] -= f * x[k]
-    for k in range(m - 1, -1, -1):
-        acc = x[k]
-        for c in range(k + 1, m):
-            acc -= M[k, c] * x[c]
-        x[k] = acc / M[k, k]
-    return x
 
 
 @accel.jit

@@ -14,6 +14,7 @@ import math
 import numpy as np
 
 from kuka import accel
+from kuka.small_linalg import solve as _solve
 from omni.collider import EDGE_TOLERANCE, PLANE_TOLERANCE
 
 #: Subsets of up to three planes in itertools.combinations order (as project_on_planes).
@@ -129,33 +130,6 @@ def _project(goal, normals, offsets, k, subsets):
         if ok:
             return x, True
     return goal.copy(), False
-
-
-@accel.jit
-def _solve(A, b):
-    """x with A x = b (size <= 3), Gaussian elimination with partial pivoting."""
-    size = b.shape[0]
-    M, x = A.copy(), b.copy()
-    for c in range(size):
-        p = c
-        for r in range(c + 1, size):
-            if abs(M[r, c]) > abs(M[p, c]):
-                p = r
-        if p != c:
-            for q in range(size):
-                M[c, q], M[p, q] = M[p, q], M[c, q]
-            x[c], x[p] = x[p], x[c]
-        for r in range(c + 1, size):
-            f = M[r, c] / M[c, c]
-            for q in range(c, size):
-                M[r, q] -= f * M[c, q]
-            x[r] -= f * x[c]
-    for c in range(size - 1, -1, -1):
-        acc = x[c]
-        for q in range(c + 1, size):
-            acc -= M[c, q] * x[q]
-        x[c] = acc / M[c, c]
-    return x
 
 
 @accel.jit
