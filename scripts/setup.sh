@@ -39,6 +39,8 @@ APT_PACKAGES=(
   rviz xvfb imagemagick
   # Python
   python3-numpy python3-yaml python3-pytest python3-hypothesis python3-venv python3-pip
+  # experiments (chapter 7): plots (matplotlib), the scan's connected components (scipy.ndimage)
+  python3-matplotlib python3-scipy
 )
 
 [[ -r /etc/debian_version ]] || fail "this script targets Debian 12 (bookworm); /etc/debian_version is missing"

@@ -1,0 +1,168 @@
+"""Material removal: the foam block's top surface as a height field, carved by the burr.
+
+Frame: the work-block marker's frame ``qr_cut`` (the QR code on the block's top face; x, y in
+the face, z up, metres). The block is the half-space z <= 0 around the target; the grid holds
+the surface height H(x, y) <= 0 at the centres of square cells of side ``cell`` (0.05 mm by
+default) and grows when the burr reaches beyond it.
+
+The burr is a sphere of radius ``burr_radius`` whose centre is given (the tool tip is its lowest
+point along the tool axis, so the caller passes tip - r z_tool). A tool that enters from above
+(the burr on its shaft) removes everything above the lowest point of the swept sphere in each
+column, so the drilled block is exactly a height field: what the Gocator 3200 of thesis 7.2,
+a snapshot sensor looking down, measures. Consecutive centres are swept as capsules with the
+exact lower envelope (end spheres and the cylinder between them), so no fast motion skips
+material. To keep the cost low, consecutive 1 kHz samples that lie within ``tolerance`` (1 um)
+of one chord are merged into one capsule before it is carved (the error that adds is at most
+that tolerance); :meth:`flush` carves what is pending.
+"""
+
+import numpy as np
+
+
+class MaterialError(ValueError):
+    """A material-removal parameter outside its allowed range."""
+
+
+def capsule_floor(X, Y, a, b, r):
+    """Lowest z (same shape as X, Y) of the capsule of radius r [m] around the segment a -> b
+    (3,) [m] in each vertical column (X, Y) [m]; +inf where the column misses the capsule."""
+    out = np.full(X.shape, np.inf)
+    dxa, dya = X - a[0], Y - a[1]
+    rho2_a = dxa * dxa + dya * dya
+    for c, rho2 in ((a, rho2_a), (b, (X - b[0]) ** 2 + (Y - b[1]) ** 2)):
+        inside = rho2 <= r * r
+        out[inside] = np.minimum(out[inside], c[2] - np.sqrt(r * r - rho2[inside]))
+    d = b - a
+    length = float(np.sqrt(d @ d))
+    if length < 1e-12:
+        return out
+    u = d / length
+    A = 1.0 - u[2] * u[2]
+    if A < 1e-12:  # vertical segment: the end spheres bound it
+        return out
+    # |w - (w.u) u|^2 = r^2 for w = (X - ax, Y - ay, z - az): a quadratic in z
+    wu0 = dxa * u[0] + dya * u[1] - a[2] * u[2]
+    B = -a[2] - u[2] * wu0
+    C = rho2_a + a[2] * a[2] - wu0 * wu0 - r * r
+    disc = B * B - A * C
+    hit = disc >= 0.0
+    z = (-B[hit] - np.sqrt(disc[hit])) / A
+    t = wu0[hit] + z * u[2]
+    valid = (t >= 0.0) & (t <= length)
+    sub = out[hit]
+    sub[valid] = np.minimum(sub[valid], z[valid])
+    out[hit] = sub
+    return out
+
+
+class HeightFieldBlock:
+    """The block's top surface H (ny, nx) [m] on cells of side ``cell`` [m]; cell (j, i) has
+    its centre at (x0 + i cell, y0 + j cell). ``centre`` (2,) [m]: the region first allocated
+    (``half_size`` [m] around it), e.g. the target hole in qr_cut."""
+
+    def __init__(self, burr_radius, centre=(0.0, 0.0), cell=5e-5, half_size=0.006, tolerance=1e-6):
+        checks = (
+            ("burr_radius", burr_radius, 1e-4, 0.02),
+            ("cell", cell, 1e-6, 1e-3),
+            ("half_size", half_size, 1e-3, 0.1),
+            ("tolerance", tolerance, 0.0, 1e-4),
+        )
+        for name, value, low, high in checks:
+            if not (np.isfinite(value) and low <= value <= high):
+                raise MaterialError(f"{name} = {value}: allowed range [{low}, {high}] m")
+        self.r, self.cell, self.tolerance = float(burr_radius), float(cell), float(tolerance)
+        self.max_merge = 0.2 * self.r  # longest merged capsule [m]
+        c = np.asarray(centre, dtype=float)
+        n = int(np.ceil(2 * half_size / cell)) + 1
+        self.x0, self.y0 = c[0] - half_size, c[1] - half_size
+        self.H = np.zeros((n, n))
+        self._anchor = None  # last carved centre (3,)
+        self._pending = []  # centres since the anchor, all within tolerance of one chord
+        self.capsules = 0  # capsules carved (cost figure)
+
+    # --- grid ---------------------------------------------------------------------------------
+    @property
+    def extent(self):
+        """(x_min, x_max, y_min, y_max) [m] of the cell centres."""
+        ny, nx = self.H.shape
+        return self.x0, self.x0 + (nx - 1) * self.cell, self.y0, self.y0 + (ny - 1) * self.cell
+
+    def coordinates(self):
+        """Cell-centre coordinates X, Y (ny, nx) [m]."""
+        ny, nx = self.H.shape
+        return np.meshgrid(self.x0 + self.cell * np.arange(nx), self.y0 + self.cell * np.arange(ny))
+
+    def _grow(self, x_min, x_max, y_min, y_max):
+        """Extend the grid (untouched surface, H = 0) to cover the box, with a 2 mm margin."""
+        ex = self.extent
+        if x_min >= ex[0] and x_max <= ex[1] and y_min >= ex[2] and y_max <= ex[3]:
+            return
+        margin = 0.002
+        left = max(0, int(np.ceil((ex[0] - x_min + margin) / self.cell))) if x_min < ex[0] else 0
+        right = max(0, int(np.ceil((x_max - ex[1] + margin) / self.cell))) if x_max > ex[1] else 0
+        low = max(0, int(np.ceil((ex[2] - y_min + margin) / self.cell))) if y_min < ex[2] else 0
+        high = max(0, int(np.ceil((y_max - ex[3] + margin) / self.cell))) if y_max > ex[3] else 0
+        self.H = np.pad(self.H, ((low, high), (left, right)))
+        self.x0 -= left * self.cell
+        self.y0 -= low * self.cell
+
+    # --- removal ------------------------------------------------------------------------------
+    def carve(self, a, b):
+        """Remove the capsule a -> b (burr centres (3,) [m]) now."""
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        r = self.r
+        if min(a[2], b[2]) - r >= 0.0:  # above the top face: nothing to cut
+            return
+        lo, hi = np.minimum(a, b) - r, np.maximum(a, b) + r
+        self._grow(lo[0], hi[0], lo[1], hi[1])
+        h = self.cell
+        i0 = max(int(np.floor((lo[0] - self.x0) / h)), 0)
+        i1 = min(int(np.ceil((hi[0] - self.x0) / h)) + 1, self.H.shape[1])
+        j0 = max(int(np.floor((lo[1] - self.y0) / h)), 0)
+        j1 = min(int(np.ceil((hi[1] - self.y0) / h)) + 1, self.H.shape[0])
+        X, Y = np.meshgrid(self.x0 + h * np.arange(i0, i1), self.y0 + h * np.arange(j0, j1))
+        window = self.H[j0:j1, i0:i1]
+        np.minimum(window, capsule_floor(X, Y, a, b, r), out=window)
+        self.capsules += 1
+
+    def add(self, centre):
+        """Next burr centre (3,) [m] along the achieved path (e.g. every 1 ms)."""
+        p = np.asarray(centre, dtype=float).reshape(3)
+        if not np.all(np.isfinite(p)):
+            raise MaterialError(f"burr centre {p.tolist()}: must be finite")
+        if self._anchor is None:
+            self._anchor = p
+            self.carve(p, p)
+            return
+        a = self._anchor
+        chord = p - a
+        length = float(np.sqrt(chord @ chord))
+        if length <= self.tolerance:
+            return
+        if self._pending and length <= self.max_merge:
+            q = np.asarray(self._pending) - a
+            u = chord / length
+            along = q @ u
+            off = q - np.outer(along, u)
+            if np.all(np.einsum("ij,ij->i", off, off) <= self.tolerance**2) and np.all(
+                (along >= -self.tolerance) & (along <= length + self.tolerance)
+            ):
+                self._pending.append(p)
+                return
+        if self._pending:
+            self.flush()
+            self.add(p)
+            return
+        self._pending.append(p)
+
+    def flush(self):
+        """Carve the pending capsule."""
+        if self._pending:
+            end = self._pending[-1]
+            self.carve(self._anchor, end)
+            self._anchor, self._pending = end, []
+
+    def removed_volume(self):
+        """Volume removed below the top face [m^3] (midpoint rule over the cells)."""
+        self.flush()
+        return float(-np.minimum(self.H, 0.0).sum() * self.cell**2)
