@@ -1,0 +1,81 @@
+#!/usr/bin/env python3
+"""run_experiment.py: the drilling experiment of thesis chapter 7, every trial of every
+configuration, then trials.csv, report.md (Tables 7 and 8) and the figures in --out.
+
+  rosrun experiments run_experiment.py --configs NCNH,SCNH,SHNC,SHSC --trials 4 --seed 1 \\
+      --out DIR [--engine lockstep|ros] [--record] [--stl-step 2]
+
+--engine lockstep (default) runs the system's libraries in one process in simulated time
+(deterministic for a seed); --engine ros launches full_system.launch per trial (see
+experiments.ros_engine). An interrupted run resumes: run the same command again. Exit status:
+0 when every trial ran (a trial without a hole is a result, listed in the report), 1 on a bad
+argument or when the system failed.
+"""
+
+import argparse
+import sys
+
+from experiments.configurations import ConfigurationError, parse_configurations
+from experiments.runner import Runner, RunnerError
+
+ENGINES = ("lockstep", "ros")
+
+
+def parse_args(argv):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument(
+        "--configs",
+        default="NCNH,SCNH,SHNC,SHSC",
+        help="comma-separated: NCNH, SCNH, SHNC (thesis NCSH), SHSC (thesis SCSH)",
+    )
+    p.add_argument("--trials", type=int, default=4, help="trials per configuration (thesis: 4)")
+    p.add_argument("--seed", type=int, default=1, help="run seed; trial k uses seed*1000+k")
+    p.add_argument("--out", required=True, help="output directory (created; resumable)")
+    p.add_argument("--engine", choices=ENGINES, default="lockstep")
+    p.add_argument("--record", action="store_true", help="ros engine: a rosbag per trial")
+    p.add_argument(
+        "--stl-step", type=int, default=2, help="STL export every N cells (1: the 0.05 mm grid)"
+    )
+    p.add_argument("--kuka-config", default=None, help="kuka_params_rt.yaml (default: kuka's)")
+    # rosrun passes ROS remappings (name:=value); they are not ours
+    return p.parse_args([a for a in argv if ":=" not in a])
+
+
+def make_engine(args):
+    if args.engine == "lockstep":
+        from experiments.lockstep import LockstepEngine
+        from kuka.config import CONFIG_FILE
+
+        return LockstepEngine(args.kuka_config or CONFIG_FILE)
+    from experiments.ros_engine import RosEngine
+
+    return RosEngine(args.kuka_config, record=args.record, out=args.out)
+
+
+def main(argv=None):
+    args = parse_args(sys.argv[1:] if argv is None else argv)
+    try:
+        configs = parse_configurations(args.configs)
+        engine = make_engine(args)
+        runner = Runner(engine, configs, args.trials, args.seed, args.out, args.stl_step)
+        parameters = {
+            "engine": engine.name,
+            "configurations": ",".join(c.name for c in configs),
+            "trials per configuration": args.trials,
+            "seed": args.seed,
+            "per-trial seed": "seed * 1000 + k (trial k of every configuration shares it)",
+            "kuka config": engine.kuka_config_file,
+            "sim world": str(engine.world.files.sim_world),
+            "target (qr_cut, mm)": (engine.world.target_in_block * 1e3).round(3).tolist(),
+            "burr diameter [mm]": engine.kuka_config.tool_thickness * 1e3,
+        }
+        runner.run(engine.world.target_in_block[:2], parameters)
+    except (ConfigurationError, RunnerError) as e:
+        print(f"run_experiment: {e}", file=sys.stderr)
+        return 1
+    print(f"run_experiment: report in {args.out}/report.md")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

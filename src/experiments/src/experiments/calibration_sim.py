@@ -1,0 +1,106 @@
+"""The calibration step of a trial in one process: T_KUKA^WS by CAD or by the camera.
+
+The same libraries the running system uses (thesis 6.3, Appendix A/D.2): CAD mode is
+camera.chain.compute_chain with CAD's T_DIVOT^CUT; camera mode renders the simulated world
+(camera.sim_world, camera.sim_render) from the camera's pose at the calibration pose (kuka
+calibration_pose: the robot's joints there through the kinematics and the camera mount), with
+the camera node's pixel noise and blur, detects both markers in ``frames`` images
+(camera.aruco.MarkerDetector) and averages their relative pose (camera.relative_pose), as
+RGB_reader.py does; computation.py's chain then gives T_KUKA^WS. Frames: iiwa_link_0, metres
+(the chain's files are in mm).
+"""
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import rospkg
+
+from camera.aruco import MarkerDetector
+from camera.chain import CadConfig, compute_chain, m_to_mm, mm_to_m
+from camera.csv_files import read_matrix
+from camera.markers import MarkerConfig
+from camera.relative_pose import RelativePoseAverager
+from camera.sim_render import ACUSENSE_RGB, add_noise, render_rgb
+from camera.sim_world import SimWorld
+from kuka.calibration_pose import (
+    calibration_joints,
+    camera_pose,
+    load_calibration_position,
+    load_camera_in_flange,
+)
+
+#: camera.launch's defaults for the simulated Acusense (pixel noise [grey levels], blur [px])
+NOISE_STD, BLUR_SIGMA = 2.0, 0.5
+
+
+def camera_config_dir():
+    return Path(rospkg.RosPack().get_path("camera")) / "config"
+
+
+@dataclass(frozen=True)
+class WorldFiles:
+    """The camera package's files a trial reads (defaults: the shipped ones)."""
+
+    sim_world: Path
+    markers: Path
+    cad: Path
+    kuka_t_qr: Path
+
+    @classmethod
+    def default(cls):
+        d = camera_config_dir()
+        return cls(d / "sim_world.yaml", d / "markers.yaml", d / "cad.yaml", d / "kukaTqr.csv")
+
+
+@dataclass(frozen=True)
+class Calibration:
+    T_kuka_ws: np.ndarray  # (4, 4) m, the calibrated workspace centre
+    T_divot_cut: np.ndarray  # (4, 4) m, CAD's or the measured one
+    mode: str  # "camera" | "CAD"
+
+
+class SimWorldModel:
+    """The simulated world of a trial and its calibration."""
+
+    def __init__(self, files=None):
+        self.files = files or WorldFiles.default()
+        self.markers = MarkerConfig.load(self.files.markers)
+        self.world = SimWorld.load(self.files.sim_world, self.markers)
+        self.cad = CadConfig.load(self.files.cad)
+        self.T_kuka_divot_mm = read_matrix(self.files.kuka_t_qr)
+
+    @property
+    def T_block(self):
+        """The work-block marker qr_cut (4, 4, m) in iiwa_link_0: the block's true frame."""
+        return self.world.T_world_work_marker
+
+    @property
+    def true_hole(self):
+        """(3,) m in iiwa_link_0: where the hole really is (the operator sees it)."""
+        return self.world.ws_center(self.cad.cut_to_ws_mm)[:3, 3]
+
+    @property
+    def target_in_block(self):
+        """(3,) m: the target hole's mouth in qr_cut (CAD's T_CUT^WS)."""
+        return self.cad.cut_to_ws_mm / 1000.0
+
+    def calibrate(self, camera, teleop=None, frames=10, rng=None):
+        """Calibration in camera mode (teleop: the provisional kuka.setup_ros.Teleop, for the
+        calibration pose) or CAD mode. Raises the camera and kuka libraries' errors."""
+        if not camera:
+            chain = compute_chain(self.T_kuka_divot_mm, self.cad)
+            return Calibration(mm_to_m(chain.T_kuka_ws), mm_to_m(chain.T_divot_cut), "CAD")
+        q = calibration_joints(teleop, load_calibration_position())
+        T_cam = camera_pose(teleop, q, load_camera_in_flange())
+        clean = render_rgb(self.world.scene, T_cam, ACUSENSE_RGB, blur_sigma=BLUR_SIGMA)
+        detector = MarkerDetector(self.markers, ACUSENSE_RGB.K)
+        averager = RelativePoseAverager(self.markers.divot_id, self.markers.work_id, frames)
+        rng = rng or np.random.default_rng(0)
+        for _ in range(5 * frames):
+            result = detector.detect(add_noise(clean, NOISE_STD, rng))
+            if averager.add({i: d.T_cam_marker for i, d in result.markers.items()}):
+                break
+        relative = averager.result()  # RelativePoseError when the markers were not seen
+        chain = compute_chain(self.T_kuka_divot_mm, self.cad, m_to_mm(relative.T))
+        return Calibration(mm_to_m(chain.T_kuka_ws), relative.T, "camera")

@@ -1,0 +1,163 @@
+"""The lockstep engine: one trial of the whole simulated system in one process, simulated time.
+
+Each 1 ms period, in the order the running system's data flows (thesis 6, ARCHITECTURE):
+the operator's hand (experiments.operator, aiming at the TRUE hole they see, through the views:
+the robot's tool tip) -> the simulated Sigma.7 and the haptic rendering of the scene registered
+at the CALIBRATED workspace centre (experiments.station: omni's libraries) -> listener.py's
+mapping and workspace rules (kuka.mapping, kuka.workspace) -> kuka_test.py's controller
+(kuka.controller.KukaController: setpoint limiter, IK, command guard) -> the simulated robot's
+servo law (experiments.servo) -> the achieved tool tip through the kinematics -> material
+removal in the block's frame (experiments.material). The calibration before it runs the camera
+or CAD chain (experiments.calibration_sim). Deterministic for a seed: every random draw comes
+from the trial's seed, and nothing reads the wall clock.
+
+Nothing here branches on the configuration's name: only ``haptic_feedback`` (the station's
+switch) and ``camera_calibration`` (which chain) differ.
+"""
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from experiments.calibration_sim import SimWorldModel
+from experiments.material import HeightFieldBlock
+from experiments.operator import PHASES, OperatorParams, SimulatedOperator
+from experiments.servo import LockstepIiwa
+from experiments.station import HapticStation
+from experiments.trial import TrialRow, evaluate
+from kuka.config import CONFIG_FILE, load_config
+from kuka.controller import KukaController, Mode
+from kuka.setup_ros import setupROS
+from kuka.workspace import WorkspaceError
+
+DT = 0.001  # s: the haptic loop's and the robot server's period
+SETTLE = 0.5  # s simulated after the operator's DONE
+RECORD_EVERY = 10  # trajectory sample every N periods
+
+
+class TrialStoppedError(RuntimeError):
+    """The system stopped the trial (rule 4, the controller STOPPED)."""
+
+
+@dataclass
+class Trajectory:
+    """Samples every RECORD_EVERY periods: t [s], phase index, tool tip and hand target in
+    qr_cut [m], force on the handle [N]."""
+
+    t: list = field(default_factory=list)
+    phase: list = field(default_factory=list)
+    tip: list = field(default_factory=list)
+    target: list = field(default_factory=list)
+    force: list = field(default_factory=list)
+
+    def arrays(self):
+        return {k: np.asarray(v) for k, v in vars(self).items()}
+
+
+def make_operator(hole_top, start, tool_rotation, seed, overrides=None):
+    """The simulated operator of a trial (experiments.operator's parameters, the trial's seed;
+    ``overrides``: {field: value}, e.g. a faster task for tests)."""
+    params = OperatorParams(**{**(overrides or {}), "seed": seed})
+    return SimulatedOperator(hole_top, start, tool_rotation, params)
+
+
+class LockstepEngine:
+    """Runs trials; ``kuka_config_file`` kuka_params_rt.yaml; ``world``: SimWorldModel."""
+
+    name = "lockstep"
+
+    def __init__(self, kuka_config_file=CONFIG_FILE, world=None, operator_overrides=None):
+        self.operator_overrides = dict(operator_overrides or {})
+        self.kuka_config_file = str(kuka_config_file)
+        self.kuka_config = load_config(self.kuka_config_file)
+        self.world = world or SimWorldModel()
+
+    def run(self, configuration, trial, seed, progress=None):
+        """(TrialRow, HeightFieldBlock, Trajectory) of one trial. ``progress(phase, t, total)``
+        is called every simulated second."""
+        wall = time.perf_counter()
+        row = TrialRow(
+            configuration.name,
+            trial,
+            seed,
+            self.name,
+            configuration.haptic_feedback,
+            configuration.camera_calibration,
+            "ok",
+        )
+        rng = np.random.default_rng(seed)
+        world, cfg = self.world, self.kuka_config
+        provisional = setupROS(cfg)
+        cal = world.calibrate(configuration.camera_calibration, provisional, rng=rng)
+        ws_center = cal.T_kuka_ws[:3, 3]
+        row.calibration_error_mm = float(np.linalg.norm(ws_center - world.true_hole)) * 1e3
+        teleop = setupROS(cfg, ws_center)
+        station = HapticStation(
+            cfg,
+            self.kuka_config_file,
+            ws_center,
+            teleop.home.tool_position,
+            configuration.haptic_feedback,
+            DT,
+        )
+        mapping = teleop.mapping
+        robot = LockstepIiwa(teleop.model, teleop.home.joints)
+        clock = [0.0]
+        kuka = KukaController(robot, teleop, clock=lambda: clock[0])
+        kuka.connect()
+        kuka.go_home("going home")
+        op = make_operator(
+            world.true_hole, mapping.anchor, mapping.tool_rotation, seed, self.operator_overrides
+        )
+        block_inv = np.linalg.inv(world.T_block)
+        r = 0.5 * cfg.tool_thickness
+        block = HeightFieldBlock(r, centre=world.target_in_block[:2])
+        traj = Trajectory()
+        kin = teleop.kinematics
+        # homing: the robot reports home, the operator presses button 1 (a press: an edge)
+        station.controller.robot_home = True
+        for buttons in (0, 1, 0):
+            station.device.set_buttons(buttons)
+            station.step()
+        max_force, violations = 0.0, 0
+        steps = int(np.ceil((op.duration + SETTLE) / DT))
+        tool = kin.fkine(robot.q)
+        for k in range(steps):
+            t = k * DT
+            clock[0] = t
+            hand = op.target(t, tool[:3, 3])
+            station.device.set_hand_position(mapping.robot_to_haptic(hand))
+            sample = station.step()
+            max_force = max(max_force, float(np.linalg.norm(sample.force)))
+            raw = mapping.haptic_to_robot(sample.position)
+            try:
+                constrained = teleop.workspace.getConstrainedPosition(raw)
+            except WorkspaceError as e:
+                raise TrialStoppedError(f"listener: {e} (thesis 6.1.4 rule 4)") from e
+            violations += int(not constrained.inside)
+            T = teleop.home.tool_pose.copy()
+            T[:3, 3] = constrained.position
+            kuka.set_target(T)
+            kuka.step()
+            if kuka.mode == Mode.STOPPED:
+                raise TrialStoppedError(f"kuka_test: STOPPED: {kuka.reason}")
+            robot.advance(DT)
+            tool = kin.fkine(robot.q)
+            centre = tool[:3, 3] - r * tool[:3, 2]  # the burr's centre above the tool tip
+            block.add(block_inv[:3, :3] @ centre + block_inv[:3, 3])
+            if k % RECORD_EVERY == 0:
+                traj.t.append(t)
+                traj.phase.append(PHASES.index(op.phase(t)))
+                traj.tip.append(block_inv[:3, :3] @ tool[:3, 3] + block_inv[:3, 3])
+                traj.target.append(block_inv[:3, :3] @ hand + block_inv[:3, 3])
+                traj.force.append(float(np.linalg.norm(sample.force)))
+            if progress is not None and k % 1000 == 0:
+                progress(op.phase(t), t, steps * DT)
+        block.flush()
+        row.duration_s = op.duration
+        row.workspace_violations = violations
+        row.max_force_n = max_force
+        evaluate(row, block, world.target_in_block[:2], op.params.depth)
+        row.wall_time_s = time.perf_counter() - wall
+        return row, block, traj

@@ -1,0 +1,88 @@
+"""One trial's inputs and results, shared by both engines, and its evaluation.
+
+A trial: one configuration, one seed; the drilled block measured by the scan in the work-block
+marker's frame (qr_cut) against the target (CAD's T_CUT^WS for x, y; the operator's intended
+depth for z). Positions in the CSV in mm, forces in N, times in s.
+"""
+
+from dataclasses import asdict, dataclass, fields
+
+import numpy as np
+
+from experiments.configurations import TARGET_DIAMETER
+from experiments.scan import ScanError, scan_hole
+
+
+def trial_seed(seed, trial):
+    """The seed of trial k (0-based) of a run: trial k of every configuration shares it, so the
+    four configurations meet the same operator draws (paired comparison)."""
+    return int(seed) * 1000 + int(trial)
+
+
+@dataclass
+class TrialRow:
+    """One row of trials.csv."""
+
+    configuration: str
+    trial: int
+    seed: int
+    engine: str
+    haptic_feedback: bool
+    camera_calibration: bool
+    status: str  # "ok" or why the trial has no hole
+    error_x_mm: float = float("nan")  # hole centre - target, qr_cut
+    error_y_mm: float = float("nan")
+    error_z_mm: float = float("nan")  # bottom - intended bottom
+    error_global_mm: float = float("nan")  # |(x, y, z)|
+    depth_mm: float = float("nan")
+    diameter_fit_mm: float = float("nan")  # least-squares circle (the tables use it)
+    diameter_area_mm: float = float("nan")  # equivalent area
+    diameter_error_mm: float = float("nan")  # diameter_fit - 5 mm
+    roughness_mm: float = float("nan")
+    volume_mm3: float = float("nan")
+    calibration_error_mm: float = float("nan")  # |calibrated - true workspace centre|
+    duration_s: float = float("nan")  # the task, simulated or wall time
+    wall_time_s: float = float("nan")
+    workspace_violations: int = 0  # targets a workspace rule had to move
+    max_force_n: float = float("nan")  # largest force rendered on the handle
+
+    @classmethod
+    def columns(cls):
+        return [f.name for f in fields(cls)]
+
+    def as_dict(self):
+        return asdict(self)
+
+    @classmethod
+    def from_strings(cls, d):
+        kinds = {f.name: f.type for f in fields(cls)}
+        out = {}
+        for k, v in d.items():
+            kind = kinds[k]
+            if kind is bool:
+                out[k] = str(v) == "True"
+            elif kind is int:
+                out[k] = int(v)
+            elif kind is float:
+                out[k] = float(v)
+            else:
+                out[k] = v
+        return cls(**out)
+
+
+def evaluate(row, block, target_xy, target_depth):
+    """Fill ``row`` (TrialRow) from the drilled ``block`` (HeightFieldBlock, qr_cut); returns
+    the HoleScan or None (status says why)."""
+    try:
+        s = scan_hole(block)
+    except ScanError as e:
+        row.status = f"no hole: {e}"
+        return None
+    err = s.centre - np.array([target_xy[0], target_xy[1], -target_depth])
+    row.error_x_mm, row.error_y_mm, row.error_z_mm = (float(v) * 1e3 for v in err)
+    row.error_global_mm = float(np.linalg.norm(err)) * 1e3
+    row.depth_mm = s.depth * 1e3
+    row.diameter_fit_mm, row.diameter_area_mm = s.diameter_fit * 1e3, s.diameter_area * 1e3
+    row.diameter_error_mm = (s.diameter_fit - TARGET_DIAMETER) * 1e3
+    row.roughness_mm, row.volume_mm3 = s.roughness * 1e3, s.volume * 1e9
+    return s
