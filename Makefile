@@ -1,11 +1,12 @@
 # The README's two commands. Each does the whole set-up first (install what is missing, build),
 # so both work on a fresh Debian 12 machine.
-.PHONY: setup build demo test lint bench screenshots clean help
+.PHONY: setup build demo test lint bench screenshots clean help experiment
 
 help:
 	@echo "make demo   set up, then run the full system in simulation with a simulated operator"
 	@echo "make test   set up, then lint, unit tests, rostests; one summary line"
 	@echo "make bench  set up, then run the benchmarks in bench/ (figures to docs/benchmarks.md)"
+	@echo "make experiment  set up, then the chapter 7 experiment (4 configurations x 4 trials, lockstep)"
 
 setup:
 	scripts/setup.sh
@@ -21,6 +22,11 @@ lint: setup
 
 bench: setup
 	scripts/bench.sh
+
+# Thesis chapter 7: 4 configurations x 4 trials in the lockstep engine, then where the report is.
+experiment: setup
+	scripts/env.sh rosrun experiments run_experiment.py --configs NCNH,SCNH,SHNC,SHSC \
+	  --trials 4 --seed 1 --engine lockstep --out build/experiment
 
 clean:
 	rm -rf build devel install

@@ -16,6 +16,7 @@ import argparse
 import sys
 
 from experiments.configurations import ConfigurationError, parse_configurations
+from experiments.lockstep import TrialStoppedError
 from experiments.runner import Runner, RunnerError
 
 ENGINES = ("lockstep", "ros")
@@ -72,6 +73,10 @@ def main(argv=None):
         runner.run(engine.world.target_in_block[:2], parameters)
     except (ConfigurationError, RunnerError) as e:
         print(f"run_experiment: {e}", file=sys.stderr)
+        return 1
+    except TrialStoppedError as e:
+        print(f"run_experiment: the system stopped a trial: {e}", file=sys.stderr)
+        print("run_experiment: run the same command again to resume", file=sys.stderr)
         return 1
     print(f"run_experiment: report in {args.out}/report.md")
     return 0

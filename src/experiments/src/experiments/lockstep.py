@@ -21,8 +21,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from experiments.calibration_sim import SimWorldModel
-from experiments.material import HeightFieldBlock
 from experiments.operator import PHASES, OperatorParams, SimulatedOperator
+from experiments.removal import ToolPathRemoval
 from experiments.servo import LockstepIiwa
 from experiments.station import HapticStation
 from experiments.trial import TrialRow, evaluate
@@ -33,6 +33,9 @@ from kuka.workspace import WorkspaceError
 
 DT = 0.001  # s: the haptic loop's and the robot server's period
 SETTLE = 0.5  # s simulated after the operator's DONE
+#: The trial ends once the operator withdraws and the tool tip is this far above the top face:
+#: the rest of the way back cuts nothing (saves ~40 % of a trial's time).
+END_CLEARANCE = 0.005  # m
 RECORD_EVERY = 10  # trajectory sample every N periods
 
 
@@ -110,9 +113,10 @@ class LockstepEngine:
         op = make_operator(
             world.true_hole, mapping.anchor, mapping.tool_rotation, seed, self.operator_overrides
         )
-        block_inv = np.linalg.inv(world.T_block)
-        r = 0.5 * cfg.tool_thickness
-        block = HeightFieldBlock(r, centre=world.target_in_block[:2])
+        removal = ToolPathRemoval(
+            teleop.kinematics, world.T_block, 0.5 * cfg.tool_thickness, world.target_in_block[:2]
+        )
+        to_block = removal.to_block
         traj = Trajectory()
         kin = teleop.kinematics
         # homing: the robot reports home, the operator presses button 1 (a press: an edge)
@@ -144,18 +148,20 @@ class LockstepEngine:
                 raise TrialStoppedError(f"kuka_test: STOPPED: {kuka.reason}")
             robot.advance(DT)
             tool = kin.fkine(robot.q)
-            centre = tool[:3, 3] - r * tool[:3, 2]  # the burr's centre above the tool tip
-            block.add(block_inv[:3, :3] @ centre + block_inv[:3, 3])
+            tip = removal.add_tool_pose(tool)
             if k % RECORD_EVERY == 0:
                 traj.t.append(t)
                 traj.phase.append(PHASES.index(op.phase(t)))
-                traj.tip.append(block_inv[:3, :3] @ tool[:3, 3] + block_inv[:3, 3])
-                traj.target.append(block_inv[:3, :3] @ hand + block_inv[:3, 3])
+                traj.tip.append(tip)
+                traj.target.append(to_block(hand))
                 traj.force.append(float(np.linalg.norm(sample.force)))
             if progress is not None and k % 1000 == 0:
                 progress(op.phase(t), t, steps * DT)
+            if tip[2] > END_CLEARANCE and op.phase(t) in ("WITHDRAW", "DONE"):
+                break
+        block = removal.block
         block.flush()
-        row.duration_s = op.duration
+        row.duration_s = t
         row.workspace_violations = violations
         row.max_force_n = max_force
         evaluate(row, block, world.target_in_block[:2], op.params.depth)

@@ -1,0 +1,35 @@
+<launch>
+  <!-- One trial of the drilling experiment (thesis 7.1) through the running system: the whole
+       simulated platform (full_system.launch) with the simulated operator, plus the live material
+       removal. run_experiment.py -engine ros launches this once per trial on a free master port. -->
+  <arg name="haptic_feedback" doc="true | false: prism and guide forces (viscosity stays on)"/>
+  <arg name="camera_calibration" doc="true: camera mode; false: CAD mode"/>
+  <arg name="seed" doc="the trial's seed (the simulated operator's draws)"/>
+  <arg name="out_dir" doc="the trial's directory: KukaTWS.csv, surface.npz, trajectory.npz, result.yaml"/>
+  <arg name="kuka_config" default="$(find kuka)/config/kuka_params_rt.yaml" doc="kuka_params_rt.yaml"/>
+  <arg name="record" default="false" doc="true: rosbag of the trial's topics into out_dir/trial.bag"/>
+  <arg name="joint_states_rate" default="100.0"
+       doc="kuka_test's /joint_states rate [Hz]: the removal carves between these samples (it measures the joints every 10 servo steps, so above 100 Hz repeats samples)"/>
+
+  <include file="$(find teleop_tests)/launch/full_system.launch">
+    <arg name="operator" value="true"/>
+    <arg name="rviz" value="false"/>
+    <arg name="haptic_feedback" value="$(arg haptic_feedback)"/>
+    <arg name="camera_calibration" value="$(arg camera_calibration)"/>
+    <arg name="kuka_config" value="$(arg kuka_config)"/>
+    <arg name="output_dir" value="$(arg out_dir)"/>
+    <!-- as make demo: the Python renderer at a low rate leaves the cores to the 1 kHz loops -->
+    <arg name="camera_rgb_rate" value="3"/>
+    <arg name="camera_depth_rate" value="1"/>
+  </include>
+  <param name="kuka_test/publish_rate" value="$(arg joint_states_rate)"/>
+  <param name="sim_operator/seed" value="$(arg seed)"/>
+
+  <node pkg="experiments" type="material_removal.py" name="material_removal" output="screen" required="true">
+    <param name="kuka_config" value="$(arg kuka_config)"/>
+    <param name="out_dir" value="$(arg out_dir)"/>
+  </node>
+
+  <node if="$(arg record)" pkg="rosbag" type="record" name="trial_record"
+        args="-O $(arg out_dir)/trial.bag /joint_states /HapticDev/pose /HapticDev/force /Pose4kuka /kuka/state /kuka/workspace_status /kuka/ws_center /sim_operator/phase"/>
+</launch>

@@ -1,0 +1,165 @@
+#!/usr/bin/env python3
+"""material_removal.py: the burr carving the foam block live, from the measured joints.
+
+Subscribes /joint_states (sensor_msgs/JointState, iiwa_joint_1..7: the robot's measured
+joints), carves the block through the kinematics (experiments.removal.ToolPathRemoval, block
+frame qr_cut of the simulated world), and records the trial's figures: /kuka/workspace_status
+(teleop_msgs/WorkspaceStatus: targets a rule moved), /HapticDev/force (WrenchStamped: the
+largest force on the handle) and /sim_operator/phase (std_msgs/String). When the phase is DONE
+it writes ~out_dir/surface.npz (the drilled height field, m), trajectory.npz and result.yaml,
+then keeps running (the runner ends the launch).
+
+Params: ~kuka_config (kuka_params_rt.yaml: robot, flange, tool length, burr diameter),
+~sim_world, ~markers_config, ~cad_config, ~kuka_t_qr (the camera package's files; default the
+shipped ones), ~out_dir (required).
+"""
+
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import rospy
+import yaml
+from geometry_msgs.msg import WrenchStamped
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+
+from experiments.calibration_sim import SimWorldModel, WorldFiles
+from experiments.conversions import ConversionError, joint_positions, vector3
+from experiments.operator import PHASES
+from experiments.removal import ToolPathRemoval
+from kuka.config import CONFIG_FILE, ConfigError, load_config
+from kuka.kinematics import Kinematics
+from kuka.robot_model import load_robot_model
+from teleop_msgs.msg import WorkspaceStatus
+
+
+def read_params():
+    default = WorldFiles.default()
+    p = {
+        "kuka_config": rospy.get_param("~kuka_config", str(CONFIG_FILE)),
+        "sim_world": rospy.get_param("~sim_world", str(default.sim_world)),
+        "markers_config": rospy.get_param("~markers_config", str(default.markers)),
+        "cad_config": rospy.get_param("~cad_config", str(default.cad)),
+        "kuka_t_qr": rospy.get_param("~kuka_t_qr", str(default.kuka_t_qr)),
+        "out_dir": rospy.get_param("~out_dir"),
+    }
+    for key in ("kuka_config", "sim_world", "markers_config", "cad_config", "kuka_t_qr"):
+        if not Path(p[key]).is_file():
+            raise ConfigError(f"~{key} = {p[key]!r}: not a file")
+    Path(p["out_dir"]).mkdir(parents=True, exist_ok=True)
+    rospy.loginfo("material_removal: %s", p)
+    return p
+
+
+class MaterialRemovalNode:
+    def __init__(self, p):
+        self.p = p
+        config = load_config(p["kuka_config"])
+        model = load_robot_model(config.robot, config.flange)
+        files = WorldFiles(
+            Path(p["sim_world"]),
+            Path(p["markers_config"]),
+            Path(p["cad_config"]),
+            Path(p["kuka_t_qr"]),
+        )
+        world = SimWorldModel(files)
+        self.names = list(model.joint_names)
+        self.removal = ToolPathRemoval(
+            Kinematics(model, config.tool_length),
+            world.T_block,
+            0.5 * config.tool_thickness,
+            world.target_in_block[:2],
+            record_every=1,
+        )
+        self.lock = threading.Lock()
+        self.times, self.phases = [], []
+        self.phase, self.violations, self.max_force = "WAITING", 0, 0.0
+        self.start = None
+        self.written = False
+        self.update_cost = []  # s per /joint_states message
+        rospy.Subscriber("/joint_states", JointState, self.on_joints, queue_size=100)
+        rospy.Subscriber("/kuka/workspace_status", WorkspaceStatus, self.on_status, queue_size=100)
+        rospy.Subscriber("/HapticDev/force", WrenchStamped, self.on_force, queue_size=10)
+        rospy.Subscriber("/sim_operator/phase", String, self.on_phase, queue_size=10)
+
+    def on_joints(self, msg):
+        try:
+            q = joint_positions(msg, self.names)
+        except ConversionError as e:
+            rospy.logwarn_throttle(5.0, "material_removal: %s", e)
+            return
+        t0 = time.perf_counter()
+        with self.lock:
+            if self.written:
+                return
+            self.removal.add_joints(q)
+            self.times.append(msg.header.stamp.to_sec())
+            self.phases.append(self.phase)
+        self.update_cost.append(time.perf_counter() - t0)
+
+    def on_status(self, msg):
+        if self.phase not in ("WAITING", "PRESS_BUTTON") and not msg.inside:
+            self.violations += 1
+
+    def on_force(self, msg):
+        self.max_force = max(self.max_force, float(np.linalg.norm(vector3(msg.wrench.force))))
+
+    def on_phase(self, msg):
+        self.phase = msg.data
+        if self.start is None and msg.data not in ("WAITING", "PRESS_BUTTON"):
+            self.start = rospy.get_time()
+        if msg.data == "DONE":
+            self.write()
+
+    def write(self):
+        with self.lock:
+            if self.written:
+                return
+            self.written = True
+            block = self.removal.block
+            block.flush()
+        out = Path(self.p["out_dir"])
+        np.savez_compressed(
+            out / "surface.npz",
+            H=block.H.astype(np.float32),
+            x0=block.x0,
+            y0=block.y0,
+            cell=block.cell,
+            r=block.r,
+        )
+        phase = [PHASES.index(x) if x in PHASES else -1 for x in self.phases]
+        np.savez_compressed(
+            out / "trajectory.npz",
+            t=np.asarray(self.times),
+            tip=np.asarray(self.removal.tips),
+            phase=np.asarray(phase),
+        )
+        result = {
+            "duration_s": float(rospy.get_time() - (self.start or rospy.get_time())),
+            "workspace_violations": int(self.violations),
+            "max_force_n": float(self.max_force),
+            "joint_samples": int(self.removal.samples),
+            "update_cost_mean_us": float(np.mean(self.update_cost) * 1e6)
+            if self.update_cost
+            else 0.0,
+        }
+        with open(out / "result.yaml", "w", encoding="utf-8") as f:
+            yaml.safe_dump(result, f)
+        rospy.loginfo("material_removal: trial written to %s: %s", out, result)
+
+
+def main():
+    rospy.init_node("material_removal")
+    try:
+        MaterialRemovalNode(read_params())
+    except (ConfigError, KeyError, ValueError, OSError) as e:
+        rospy.logfatal("material_removal: %s", e)
+        sys.exit(1)
+    rospy.spin()
+
+
+if __name__ == "__main__":
+    main()
