@@ -17,6 +17,8 @@ import os
 import time
 from pathlib import Path
 
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as run_experiment.py
+
 import numpy as np
 
 from experiments.material import HeightFieldBlock

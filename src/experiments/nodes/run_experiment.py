@@ -13,7 +13,13 @@ argument or when the system failed.
 """
 
 import argparse
+import os
 import sys
+
+# One BLAS thread: the IK's 6x6 solves at 1 kHz spend most of their time waking OpenBLAS's
+# thread pool on a loaded 2-core machine (measured: 16 ms instead of 1 ms per solve at load
+# 20). Set before numpy is imported; the ROS engine's launched nodes inherit it.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from experiments.configurations import ConfigurationError, parse_configurations
 from experiments.lockstep import TrialStoppedError
