@@ -45,13 +45,14 @@ def removal_rows():
     rows = []
     for cell in CELLS:
         block = HeightFieldBlock(R, cell=cell)
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         for p in path:
             block.add(p)
         block.flush()
         cost = (time.perf_counter() - start) / len(path)
+        cpu_cost = (time.process_time() - cpu) / len(path)
         s = scan_hole(block)
-        rows.append((cell, cost, block.capsules, len(path), s.diameter_fit, s.depth))
+        rows.append((cell, cost, cpu_cost, block.capsules, len(path), s.diameter_fit, s.depth))
     return rows
 
 
@@ -87,14 +88,14 @@ def main():
         "Drilling path at 1 kHz (8 mm plunge at 2 mm/s with 0.2 mm, 9 Hz tremor), carved into the "
         "height field; target <= 200 us per 1 ms of motion.",
         "",
-        "| cell [mm] | cost per 1 ms of motion [us] | capsules carved / samples | "
-        "diameter measured [mm] | depth [mm] |",
-        "|---|---|---|---|---|",
+        "| cell [mm] | wall time per 1 ms of motion [us] | CPU time per 1 ms [us] | "
+        "capsules carved / samples | diameter measured [mm] | depth [mm] |",
+        "|---|---|---|---|---|---|",
     ]
-    for cell, cost, capsules, n, d, depth in removal_rows():
+    for cell, cost, cpu, capsules, n, d, depth in removal_rows():
         lines.append(
-            f"| {cell * 1e3:.3f} | {cost * 1e6:.1f} | {capsules} / {n} | {d * 1e3:.4f} | "
-            f"{depth * 1e3:.4f} |"
+            f"| {cell * 1e3:.3f} | {cost * 1e6:.1f} | {cpu * 1e6:.1f} | {capsules} / {n} | "
+            f"{d * 1e3:.4f} | {depth * 1e3:.4f} |"
         )
     lines += [
         "",

@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""The ROS engine end to end, and its agreement with the lockstep engine (issue 9 Checks).
+
+~mode "ros_engine": run_experiment.py --engine ros runs one trial of each configuration (each
+its own full_system.launch on its own master port); trials.csv, report.md and the figures
+exist and hold finite values.
+~mode "agreement": the same configuration (SHSC) and seed through both engines give the same
+hole: centre (x, y) within 0.1 mm, diameter within 0.05 mm.
+"""
+
+import csv
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+from pathlib import Path
+
+import rospy
+
+from experiments.runner import FIGURES
+
+ENGINE_COLUMNS = (
+    "error_global_mm",
+    "error_x_mm",
+    "error_y_mm",
+    "error_z_mm",
+    "depth_mm",
+    "diameter_fit_mm",
+    "diameter_area_mm",
+    "duration_s",
+    "max_force_n",
+)
+
+
+def run(out, engine, configs, seed=1):
+    cmd = [
+        "rosrun",
+        "experiments",
+        "run_experiment.py",
+        "--configs",
+        configs,
+        "--trials",
+        "1",
+        "--seed",
+        str(seed),
+        "--engine",
+        engine,
+        "--out",
+        str(out),
+    ]
+    env = {k: v for k, v in os.environ.items() if k != "ROS_MASTER_URI"}
+    done = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=3000)
+    assert done.returncode == 0, f"{cmd} exited {done.returncode}:\n{done.stdout}\n{done.stderr}"
+    with open(Path(out) / "trials.csv", newline="") as f:
+        return list(csv.DictReader(f))
+
+
+class TestEngines(unittest.TestCase):
+    def test_engines(self):
+        mode = rospy.get_param("~mode")
+        out = Path(tempfile.mkdtemp(prefix=f"experiment_{mode}_"))
+        if mode == "ros_engine":
+            rows = run(out, "ros", "NCNH,SCNH,SHNC,SHSC")
+            self.assertEqual([r["configuration"] for r in rows], ["NCNH", "SCNH", "SHNC", "SHSC"])
+            for r in rows:
+                self.assertEqual(r["status"], "ok", r)
+                for key in ENGINE_COLUMNS:
+                    self.assertTrue(math.isfinite(float(r[key])), (key, r[key]))
+            report = (out / "report.md").read_text()
+            self.assertIn("Table 7", report)
+            self.assertIn("Table 8", report)
+            self.assertNotIn("nan", report.lower())
+            for name in FIGURES:
+                self.assertEqual((out / name).read_bytes()[:4], b"\x89PNG", name)
+        else:
+            ros = run(out / "ros", "ros", "SHSC")[0]
+            lockstep = run(out / "lockstep", "lockstep", "SHSC")[0]
+            rospy.loginfo("ros %s\nlockstep %s", ros, lockstep)
+            for axis in ("x", "y"):
+                a, b = float(ros[f"error_{axis}_mm"]), float(lockstep[f"error_{axis}_mm"])
+                self.assertAlmostEqual(a, b, delta=0.1, msg=f"centre {axis}: ros {a}, lockstep {b}")
+            a, b = float(ros["diameter_fit_mm"]), float(lockstep["diameter_fit_mm"])
+            self.assertAlmostEqual(a, b, delta=0.05, msg=f"diameter: ros {a}, lockstep {b}")
+
+
+if __name__ == "__main__":
+    import rostest
+
+    rospy.init_node("test_engines")
+    rostest.rosrun("experiments", "test_engines", TestEngines, sys.argv)
