@@ -43,6 +43,11 @@ def parse_args(argv):
     p.add_argument(
         "--stl-step", type=int, default=2, help="STL export every N cells (1: the 0.05 mm grid)"
     )
+    p.add_argument(
+        "--report-only",
+        action="store_true",
+        help="run nothing: report and plot the trials already in DIR/trials.csv",
+    )
     p.add_argument("--kuka-config", default=None, help="kuka_params_rt.yaml (default: kuka's)")
     # rosrun passes ROS remappings (name:=value); they are not ours
     return p.parse_args([a for a in argv if ":=" not in a])
@@ -76,7 +81,7 @@ def main(argv=None):
             "target (qr_cut, mm)": (engine.world.target_in_block * 1e3).round(3).tolist(),
             "burr diameter [mm]": engine.kuka_config.tool_thickness * 1e3,
         }
-        runner.run(engine.world.target_in_block[:2], parameters)
+        runner.run(engine.world.target_in_block[:2], parameters, not args.report_only)
     except (ConfigurationError, RunnerError) as e:
         print(f"run_experiment: {e}", file=sys.stderr)
         return 1

@@ -120,16 +120,20 @@ class Runner:
         title = f"{row.configuration} trial {row.trial} (seed {row.seed})"
         hole_images(directory / "hole.png", block, scan, target_xy, title)
 
-    def run(self, target_xy, parameters):
-        """Run what is missing, then write the report and figures; returns the rows."""
+    def run(self, target_xy, parameters, run_missing=True):
+        """Run what is missing (unless ``run_missing`` is False: report what trials.csv
+        holds), then write the report and figures; returns the rows."""
         done = {self._key(r): r for r in read_rows(self.csv)}
         todo = [(c, k) for c in self.configurations for k in range(self.trials)]
         walls, start = [], time.perf_counter()
         for index, (config, k) in enumerate(todo, 1):
             seed = trial_seed(self.seed, k)
             key = (self.engine.name, config.name, k, seed)
-            if key in done:
-                self.log(f"[{index}/{len(todo)}] {config.name} trial {k + 1}/{self.trials}: done")
+            if key in done or not run_missing:
+                state = "done" if key in done else "not run (--report-only)"
+                self.log(
+                    f"[{index}/{len(todo)}] {config.name} trial {k + 1}/{self.trials}: {state}"
+                )
                 continue
             t0 = time.perf_counter()
             remaining = len(

@@ -159,3 +159,26 @@ def test_stl_and_images_are_written(tmp_path):
     assert (tmp_path / "hole.stl").stat().st_size == 84 + 50 * n
     hole_images(tmp_path / "hole.png", block, scan_hole(block), (0.0, 0.0), "test")
     assert (tmp_path / "hole.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+class StraightDownKinematics:
+    """fkine(q): the tool facing down (tool z = -z of the base) with its tip at q[:3]."""
+
+    def fkine(self, q):
+        T = np.diag([1.0, -1.0, -1.0, 1.0])
+        T[:3, 3] = q[:3]
+        return T
+
+
+def test_tool_path_removal_carves_from_the_joints_in_the_block_frame():
+    from experiments.removal import ToolPathRemoval
+
+    T_block = np.eye(4)
+    T_block[:3, 3] = [0.5, -0.2, 0.09]  # the block's marker in the robot base
+    removal = ToolPathRemoval(StraightDownKinematics(), T_block, R, (0.001, 0.0))
+    tips = [[0.501, -0.2, 0.09 + z, 0, 0, 0, 0] for z in np.linspace(0.004, -0.005, 2000)]
+    block = removal.replay(tips)
+    s = scan_hole(block)
+    assert s.centre == pytest.approx([0.001, 0.0, -0.005], abs=2e-5)  # qr_cut, tip = lowest
+    assert s.diameter_fit == pytest.approx(2 * R, abs=2e-5)
+    assert np.asarray(removal.tips)[:, 2].min() == pytest.approx(-0.005, abs=1e-5)

@@ -81,3 +81,13 @@ def test_runner_writes_rows_report_figures_and_resumes(tmp_path):
     rows = Runner(engine2, configs, 3, 7, tmp_path, log=lines.append).run(TARGET, {})
     assert len(rows) == 12
     assert sorted(engine2.calls) == sorted((c.name, 2, 7002) for c in configs)
+
+
+def test_report_only_reports_what_is_there(tmp_path):
+    configs = parse_configurations("NCNH,SHSC")
+    Runner(FakeEngine(), configs[:1], 1, 3, tmp_path, log=lambda _: None).run(TARGET, {})
+    engine = FakeEngine()
+    rows = Runner(engine, configs, 2, 3, tmp_path, log=lambda _: None).run(TARGET, {}, False)
+    assert engine.calls == []
+    assert [(r.configuration, r.trial) for r in rows] == [("NCNH", 0)]
+    assert "NCNH" in (tmp_path / "report.md").read_text()
