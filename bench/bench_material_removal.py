@@ -5,9 +5,9 @@ operator's 0.2 mm, 9 Hz tremor on both lateral axes, then out), carved by
 experiments.material.HeightFieldBlock at several cell sizes; the figure is the wall time of
 all updates divided by the milliseconds of motion (target <= 200 us per 1 ms, issue 9), and
 the diameter the scan then measures (the burr's 5 mm plus the tremor).
-Trial duration: one lockstep trial (SHSC, seed 1000) timed here; the ROS engine's figure is
-read from a run's trials.csv when --ros-csv is given (a ROS trial runs in real time).
-Run: scripts/env.sh python bench/bench_material_removal.py [--ros-csv DIR/trials.csv]
+Trial duration: one lockstep trial (SHSC, seed 1000) timed here (unless --no-trial), and the
+rows of runs' trials.csv given with --csv (either engine; a ROS trial runs in real time).
+Run: scripts/env.sh python bench/bench_material_removal.py [--no-trial] [--csv DIR/trials.csv ...]
 (writes docs/bench/material_removal.md)
 """
 
@@ -65,10 +65,14 @@ def lockstep_trial():
     return time.perf_counter() - start, row.duration_s
 
 
-def ros_trials(path):
+def csv_trials(path):
+    """(engine, configuration, wall time [s], task time [s]) of each row of a trials.csv."""
     with open(path, newline="") as f:
-        rows = [r for r in csv.DictReader(f) if r["engine"] == "ros"]
-    return [(float(r["wall_time_s"]), float(r["duration_s"])) for r in rows]
+        rows = list(csv.DictReader(f))
+    return [
+        (r["engine"], r["configuration"], float(r["wall_time_s"]), float(r["duration_s"]))
+        for r in rows
+    ]
 
 
 def loadavg():
@@ -77,7 +81,7 @@ def loadavg():
 
 def main():
     p = argparse.ArgumentParser()
-    p.add_argument("--ros-csv", default=None, help="a ROS-engine run's trials.csv")
+    p.add_argument("--csv", nargs="*", default=[], help="runs' trials.csv (either engine)")
     p.add_argument("--no-trial", action="store_true", help="skip the lockstep trial")
     args = p.parse_args()
     lines = [
@@ -99,15 +103,15 @@ def main():
         )
     lines += [
         "",
-        "| engine | wall time per trial [s] | simulated / real task time [s] |",
-        "|---|---|---|",
+        "| engine | configuration | wall time per trial [s] | simulated / real task time [s] |",
+        "|---|---|---|---|",
     ]
     if not args.no_trial:
         wall, sim = lockstep_trial()
-        lines.append(f"| lockstep (SHSC, one trial) | {wall:.1f} | {sim:.1f} |")
-    if args.ros_csv:
-        for wall, real in ros_trials(args.ros_csv):
-            lines.append(f"| ros (full_system.launch) | {wall:.1f} | {real:.1f} |")
+        lines.append(f"| lockstep (timed here) | SHSC | {wall:.1f} | {sim:.1f} |")
+    for path in args.csv:
+        for engine, config, wall, task in csv_trials(path):
+            lines.append(f"| {engine} | {config} | {wall:.1f} | {task:.1f} |")
     lines.append("")
     lines.append(f"Load average at the end: {loadavg()}.")
     OUT.parent.mkdir(parents=True, exist_ok=True)
