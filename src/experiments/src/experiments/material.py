@@ -23,13 +23,15 @@ class MaterialError(ValueError):
     """A material-removal parameter outside its allowed range."""
 
 
-def capsule_floor(X, Y, a, b, r):
+def capsule_floor(X, Y, a, b, r, start_sphere=True):
     """Lowest z (same shape as X, Y) of the capsule of radius r [m] around the segment a -> b
-    (3,) [m] in each vertical column (X, Y) [m]; +inf where the column misses the capsule."""
+    (3,) [m] in each vertical column (X, Y) [m]; +inf where the column misses the capsule.
+    ``start_sphere`` False leaves out the sphere at a (already carved as the previous end)."""
     out = np.full(X.shape, np.inf)
     dxa, dya = X - a[0], Y - a[1]
     rho2_a = dxa * dxa + dya * dya
-    for c, rho2 in ((a, rho2_a), (b, (X - b[0]) ** 2 + (Y - b[1]) ** 2)):
+    ends = ((a, rho2_a),) if start_sphere else ()
+    for c, rho2 in (*ends, (b, (X - b[0]) ** 2 + (Y - b[1]) ** 2)):
         inside = rho2 <= r * r
         out[inside] = np.minimum(out[inside], c[2] - np.sqrt(r * r - rho2[inside]))
     d = b - a
@@ -107,8 +109,9 @@ class HeightFieldBlock:
         self.y0 -= low * self.cell
 
     # --- removal ------------------------------------------------------------------------------
-    def carve(self, a, b):
-        """Remove the capsule a -> b (burr centres (3,) [m]) now."""
+    def carve(self, a, b, start_sphere=True):
+        """Remove the capsule a -> b (burr centres (3,) [m]) now (``start_sphere`` False: the
+        sphere at a was carved already)."""
         a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
         r = self.r
         if min(a[2], b[2]) - r >= 0.0:  # above the top face: nothing to cut
@@ -122,7 +125,7 @@ class HeightFieldBlock:
         j1 = min(int(np.ceil((hi[1] - self.y0) / h)) + 1, self.H.shape[0])
         X, Y = np.meshgrid(self.x0 + h * np.arange(i0, i1), self.y0 + h * np.arange(j0, j1))
         window = self.H[j0:j1, i0:i1]
-        np.minimum(window, capsule_floor(X, Y, a, b, r), out=window)
+        np.minimum(window, capsule_floor(X, Y, a, b, r, start_sphere), out=window)
         self.capsules += 1
 
     def add(self, centre):
@@ -159,7 +162,7 @@ class HeightFieldBlock:
         """Carve the pending capsule."""
         if self._pending:
             end = self._pending[-1]
-            self.carve(self._anchor, end)
+            self.carve(self._anchor, end, start_sphere=False)  # the anchor: the last end
             self._anchor, self._pending = end, []
 
     def removed_volume(self):

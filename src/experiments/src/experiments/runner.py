@@ -157,7 +157,10 @@ class Runner:
                 f"error {row.error_global_mm:.3f} mm, diameter {row.diameter_fit_mm:.3f} mm, "
                 f"depth {row.depth_mm:.3f} mm ({walls[-1]:.0f} s)"
             )
-        rows = [done[(self.engine.name, c.name, k, trial_seed(self.seed, k))] for c, k in todo]
+        keys = [(self.engine.name, c.name, k, trial_seed(self.seed, k)) for c, k in todo]
+        rows = [done[key] for key in keys if key in done]
+        if not rows:
+            raise RunnerError(f"{self.csv}: no finished trial of this run to report")
         self.figures(rows, target_xy)
         parameters = {
             **parameters,

@@ -175,7 +175,7 @@ def test_tool_path_removal_carves_from_the_joints_in_the_block_frame():
 
     T_block = np.eye(4)
     T_block[:3, 3] = [0.5, -0.2, 0.09]  # the block's marker in the robot base
-    removal = ToolPathRemoval(StraightDownKinematics(), T_block, R, (0.001, 0.0))
+    removal = ToolPathRemoval(StraightDownKinematics(), T_block, R, (0.001, 0.0), record_every=1)
     tips = [[0.501, -0.2, 0.09 + z, 0, 0, 0, 0] for z in np.linspace(0.004, -0.005, 2000)]
     block = removal.replay(tips)
     s = scan_hole(block)
