@@ -25,8 +25,10 @@
   <param name="kuka_test/publish_rate" value="$(arg joint_states_rate)"/>
   <param name="sim_operator/seed" value="$(arg seed)"/>
 
+  <arg name="joint_states_topic" default="/joint_states" doc="the measured joints the removal carves from (sensor_msgs/JointState)"/>
   <node pkg="experiments" type="material_removal.py" name="material_removal" output="screen" required="true">
     <param name="kuka_config" value="$(arg kuka_config)"/>
+    <param name="joint_states_topic" value="$(arg joint_states_topic)"/>
     <param name="out_dir" value="$(arg out_dir)"/>
   </node>
 

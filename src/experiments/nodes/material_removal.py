@@ -11,7 +11,9 @@ then keeps running (the runner ends the launch).
 
 Params: ~kuka_config (kuka_params_rt.yaml: robot, flange, tool length, burr diameter),
 ~sim_world, ~markers_config, ~cad_config, ~kuka_t_qr (the camera package's files; default the
-shipped ones), ~out_dir (required).
+shipped ones), ~out_dir (required), ~joint_states_topic (/joint_states: the measured joints;
+kuka_test measures them every 10 servo commands, so a robot driver publishing every servo
+cycle's joints can be named here).
 """
 
 import sys
@@ -45,6 +47,7 @@ def read_params():
         "cad_config": rospy.get_param("~cad_config", str(default.cad)),
         "kuka_t_qr": rospy.get_param("~kuka_t_qr", str(default.kuka_t_qr)),
         "out_dir": rospy.get_param("~out_dir"),
+        "joint_states_topic": rospy.get_param("~joint_states_topic", "/joint_states"),
     }
     for key in ("kuka_config", "sim_world", "markers_config", "cad_config", "kuka_t_qr"):
         if not Path(p[key]).is_file():
@@ -80,7 +83,7 @@ class MaterialRemovalNode:
         self.start = None
         self.written = False
         self.update_cost = []  # s per /joint_states message
-        rospy.Subscriber("/joint_states", JointState, self.on_joints, queue_size=100)
+        rospy.Subscriber(p["joint_states_topic"], JointState, self.on_joints, queue_size=100)
         rospy.Subscriber("/kuka/workspace_status", WorkspaceStatus, self.on_status, queue_size=100)
         rospy.Subscriber("/HapticDev/force", WrenchStamped, self.on_force, queue_size=10)
         rospy.Subscriber("/sim_operator/phase", String, self.on_phase, queue_size=10)
