@@ -124,7 +124,8 @@ class Runner:
         """Run what is missing (unless ``run_missing`` is False: report what trials.csv
         holds), then write the report and figures; returns the rows."""
         done = {self._key(r): r for r in read_rows(self.csv)}
-        todo = [(c, k) for c in self.configurations for k in range(self.trials)]
+        # trial k of every configuration before trial k + 1: a partial run covers all four
+        todo = [(c, k) for k in range(self.trials) for c in self.configurations]
         walls, start = [], time.perf_counter()
         for index, (config, k) in enumerate(todo, 1):
             seed = trial_seed(self.seed, k)
