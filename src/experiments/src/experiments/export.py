@@ -84,6 +84,6 @@ def hole_images(path, block, scan, target_xy, title=""):
     side.set(xlabel="x [mm]", ylabel="z [mm]", title=f"section y = {c[1]:.2f} mm")
     side.set_aspect("equal")
     fig.suptitle(title)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.92))
     fig.savefig(path, dpi=90)
     plt.close(fig)

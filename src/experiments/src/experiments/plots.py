@@ -106,13 +106,17 @@ def holes(path, surfaces, target_xy, half=0.005):
         ext = np.array([x0 - h / 2, x0 + (nx - 0.5) * h, y0 - h / 2, y0 + (ny - 0.5) * h]) * 1e3
         ax.imshow(-H * 1e3, origin="lower", extent=ext, cmap="copper_r", vmin=0.0)
         ax.plot(tx + 2.5 * np.cos(t), ty + 2.5 * np.sin(t), "c--", lw=0.8)
-        ax.set_xlim(tx - half * 1e3, tx + half * 1e3)
-        ax.set_ylim(ty - half * 1e3, ty + half * 1e3)
+        j, i = np.unravel_index(np.argmin(H), H.shape)  # the hole, wherever it went
+        hx, hy = (x0 + i * h) * 1e3, (y0 + j * h) * 1e3
+        cx, cy = (tx + hx) / 2, (ty + hy) / 2
+        w = max(half * 1e3, 0.5 * max(abs(hx - tx), abs(hy - ty)) + 4.0)
+        ax.set_xlim(cx - w, cx + w)
+        ax.set_ylim(cy - w, cy + w)
         ax.set_title(f"{name} (thesis {CONFIGURATIONS[name].thesis_name})")
         ax.set_xlabel("x [mm]")
     axes[0].set_ylabel("y [mm] (qr_cut)")
     fig.suptitle("Drilled holes, top view (Fig. 7.1); dashed: the 5 mm target")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.92))
     fig.savefig(path, dpi=90)
     plt.close(fig)
 
@@ -141,6 +145,6 @@ def trajectories(path, tracks, target_xy, drill_phases=(3,)):
         side.axhline(0.0, color="tan")
         side.set(xlabel="x [mm]", ylabel="z [mm]")
     fig.suptitle("Tool-tip paths below 5 mm over the block (qr_cut); black: drilling")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.92))
     fig.savefig(path, dpi=90)
     plt.close(fig)
