@@ -85,7 +85,7 @@ def scan_hole(block, levels=LEVELS):
     H, h, r = block.H, block.cell, block.r
     cut = H < -SURFACE
     if not cut.any():
-        raise ScanError("no hole: the burr never cut below the top face")
+        raise ScanError("the burr never cut below the top face")
     labels, _ = ndimage.label(cut)
     j, i = np.unravel_index(np.argmin(H), H.shape)
     hole = labels == labels[j, i]

@@ -117,7 +117,7 @@ def test_a_jagged_wall_is_rough_and_wider():
 def test_no_hole_and_bad_parameters_are_errors():
     block = HeightFieldBlock(R)
     block.add([0.0, 0.0, 0.01])
-    with pytest.raises(ScanError, match="no hole"):
+    with pytest.raises(ScanError, match="never cut"):
         scan_hole(block)
     with pytest.raises(MaterialError, match="cell"):
         HeightFieldBlock(R, cell=0.01)
