@@ -25,6 +25,7 @@ sys.path.insert(0, str(ROOT / "src" / "omni" / "test" / "unit"))
 
 from conftest import Scene  # noqa: E402  (the thesis scene of the unit tests)
 
+from kuka import accel  # noqa: E402
 from omni.haptic_loop import HapticLoop, LoopStatistics  # noqa: E402
 from omni.mesh_generator import funnel_guide, prism_with_hole  # noqa: E402
 from omni.scene import build_scene  # noqa: E402
@@ -44,18 +45,23 @@ def trajectory(world, n=6000):
 
 
 def time_render(world, points):
-    """Per-step render cost [us] along ``points`` (after a warm-up)."""
+    """Per-step render cost along ``points`` (after a warm-up): wall time and this thread's
+    CPU time [us]. The CPU time leaves out the time the thread was preempted, so it says what
+    the step costs even when the shared machine is loaded; the wall time is what a loop sees."""
     r = world.scene.renderer
     r.reset(points[0])
     for p in points[:200]:
         r.render(p)
     r.reset(points[0])
     costs = np.empty(len(points))
+    cpu = np.empty(len(points))
+    zero = np.zeros(3)
     for i, p in enumerate(points):
-        t0 = time.perf_counter()
-        world.scene.force(p, np.zeros(3))
+        c0, t0 = time.thread_time(), time.perf_counter()
+        world.scene.force(p, zero)
         costs[i] = time.perf_counter() - t0
-    return costs * 1e6
+        cpu[i] = time.thread_time() - c0
+    return costs * 1e6, cpu * 1e6
 
 
 class Refined(Scene):
@@ -79,16 +85,31 @@ class Refined(Scene):
         )
 
 
-def render_section():
+def render_section(rounds=5):
+    """Per scene: (label, triangles, compiled costs, old-code costs) [us]. The old code is the
+    numpy fallback (TELEOP_PURE_PYTHON=1); both are timed in interleaved rounds of one run."""
     from conftest import CENTER_LINE, WS_CENTER
 
     Refined.scene_ws, Refined.scene_cl = WS_CENTER, CENTER_LINE
     rows = []
     for label, cls in (("thesis scene", Scene), ("refined meshes", Refined)):
-        grid, naive = cls(use_grid=True), cls(use_grid=False)
-        pts = trajectory(grid)
-        g, a = time_render(grid, pts), time_render(naive, pts)
-        rows.append((label, len(grid.scene.collider.triangles), g, a))
+        fast = cls()
+        os.environ[accel.ENV_FORCE_FALLBACK] = "1"
+        old = cls()
+        del os.environ[accel.ENV_FORCE_FALLBACK]
+        assert old.scene.renderer.fast is None
+        pts = trajectory(fast)
+        wall = {id(fast): [], id(old): []}
+        cpu = {id(fast): [], id(old): []}
+        for _ in range(rounds):
+            for world in (fast, old):
+                w, c = time_render(world, pts)
+                wall[id(world)].append(w)
+                cpu[id(world)].append(c)
+        n = len(fast.scene.collider.triangles)
+        rows.append(
+            (label, n, *(np.concatenate(d[id(x)]) for d in (wall, cpu) for x in (fast, old)))
+        )
     return rows
 
 
@@ -127,7 +148,37 @@ def free_port():
         return s.getsockname()[1]
 
 
-def loop_section(duration, priority):
+#: (label, spin [s], others_priority): the loop as it was, and as omni_node runs it now
+VARIANTS = [
+    ("before: spin 300 us, other threads at normal priority", 0.0003, 0),
+    ("now: spin 50 us, timer slack 1 us, other threads at SCHED_FIFO 5", 0.00005, 5),
+]
+
+
+def normal_threads():
+    """Every thread of this process back to SCHED_OTHER (between variants)."""
+    for tid in os.listdir("/proc/self/task"):
+        with contextlib.suppress(OSError):
+            os.sched_setscheduler(int(tid), os.SCHED_OTHER, os.sched_param(0))
+
+
+class GcWatch:
+    """Durations [s] of the garbage collector's passes, by generation (gc.callbacks)."""
+
+    def __init__(self):
+        self.pauses, self._t = [], None
+
+    def __call__(self, phase, info):
+        if phase == "start":
+            self._t = time.perf_counter()
+        elif self._t is not None:
+            self.pauses.append((info["generation"], time.perf_counter() - self._t))
+
+
+def loop_section(duration, priority, rounds=2):
+    """{variant label: (periods [s], overruns, notes, cpu share, gc pauses)}, interleaved."""
+    import gc
+
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI=f"http://localhost:{port}")
     os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
@@ -138,6 +189,7 @@ def loop_section(duration, priority):
         stderr=subprocess.DEVNULL,
     )
     hz = None
+    results = {label: [[], 0, "", [], []] for label, _, _ in VARIANTS}
     try:
         time.sleep(2.0)
         import rospy
@@ -156,44 +208,66 @@ def loop_section(duration, priority):
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
         )
-        world = Scene()
-        device = SimulatedSigma7()
-        device.open()
-        controller = HapticController(world.scene, SIGMA7)
-        controller.machine.state = 1  # MAIN_LOOP: the full scene is rendered
-        pose, wrench = PoseStamped(), WrenchStamped()
-        count = [0]
-
-        def on_step(s):
-            count[0] += 1
-            stamp = rospy.Time.from_sec(s.stamp)
-            cv.fill_pose(pose, stamp, s.position, s.rotation)
-            pub_pose.publish(pose)
-            if count[0] % 10 == 0:
-                cv.fill_wrench(wrench, stamp, s.force)
-                pub_force.publish(wrench)
-
-        loop = HapticLoop(device, controller, 1000.0, 0.0003, on_step=on_step, priority=priority)
-        loop.stats = LoopStatistics(loop.period, window=int(duration * 1100) + 100)
         time.sleep(2.0)  # subscriber connects
-        world.scene.reset(device.get_position())
-        loop.start()
-        t0 = time.perf_counter()
-        while (t := time.perf_counter() - t0) < duration:  # the hand sweeps the scene
-            a = 2 * np.pi * t / 6.0
-            device.set_hand_position(
-                world.h([0.03 * np.cos(a), 0.03 * np.sin(a), 0.01 + 0.03 * np.sin(a / 3)])
-            )
-            time.sleep(0.01)
-        loop.stop()
-        periods = np.array(loop.stats.periods)
+        pose, wrench = PoseStamped(), WrenchStamped()
+        seconds = duration / (rounds * len(VARIANTS))
+        for _ in range(rounds):
+            for label, spin, others in VARIANTS:
+                world = Scene()
+                device = SimulatedSigma7()
+                device.open()
+                controller = HapticController(world.scene, SIGMA7)
+                controller.machine.state = 1  # MAIN_LOOP: the full scene is rendered
+                count = [0]
+
+                def on_step(s, count=count):
+                    count[0] += 1
+                    stamp = rospy.Time.from_sec(s.stamp)
+                    cv.fill_pose(pose, stamp, s.position, s.rotation)
+                    pub_pose.publish(pose)
+                    if count[0] % 10 == 0:
+                        cv.fill_wrench(wrench, stamp, s.force)
+                        pub_force.publish(wrench)
+
+                loop = HapticLoop(
+                    device, controller, 1000.0, spin, on_step=on_step, priority=priority,
+                    others_priority=others if priority > others else 0,
+                )  # fmt: skip
+                loop.stats = LoopStatistics(loop.period, window=int(seconds * 1100) + 100)
+                world.scene.reset(device.get_position())
+                cpu0, t0 = time.process_time(), time.perf_counter()
+                loop.start()  # its own gc.collect() + freeze come before the watch
+                watch = GcWatch()
+                gc.callbacks.append(watch)
+                while (t := time.perf_counter() - t0) < seconds:  # the hand sweeps the scene
+                    a = 2 * np.pi * t / 6.0
+                    device.set_hand_position(
+                        world.h([0.03 * np.cos(a), 0.03 * np.sin(a), 0.01 + 0.03 * np.sin(a / 3)])
+                    )
+                    time.sleep(0.01)
+                loop.stop()
+                share = (time.process_time() - cpu0) / (time.perf_counter() - t0)
+                gc.callbacks.remove(watch)
+                normal_threads()
+                r = results[label]
+                r[0].extend(loop.stats.periods)
+                r[1] += loop.stats.overruns
+                r[2] = f"{loop.priority_note}; {loop.others_note}"
+                r[3].append(share)
+                r[4].extend(watch.pauses)
         rospy.signal_shutdown("bench done")
-        return periods, loop.stats.overruns, loop.priority_note
+        return {
+            k: (np.array(v[0]), v[1], v[2], float(np.mean(v[3])), v[4]) for k, v in results.items()
+        }
     finally:
         for p in (hz, master):
             if p is not None:
                 p.terminate()
-                p.wait(5)
+                try:
+                    p.wait(10)
+                except subprocess.TimeoutExpired:  # a loaded machine: do not leave it behind
+                    p.kill()
+                    p.wait(5)
 
 
 def main():
@@ -204,42 +278,63 @@ def main():
     args = parser.parse_args()
     rows = render_section()
     baseline = pacing_baseline(10, args.priority)
-    periods, overruns, priority_note = loop_section(args.duration, args.priority)
+    variants = loop_section(args.duration, args.priority)
     load = os.getloadavg()
     lines = [
         "## Haptic rendering and loop (bench/bench_haptic.py)",
         "",
-        f"Provisional (shared machine, {os.cpu_count()} cores, load average "
-        f"{load[0]:.2f} / {load[1]:.2f} at the end), "
-        f"`--duration {args.duration:g} --priority {args.priority}`.",
+        f"Shared machine ({os.cpu_count()} cores), 1-min load average {load[0]:.2f} at the end "
+        f"(5-min {load[1]:.2f}); `--duration {args.duration:g} --priority {args.priority}`.",
         "",
-        "One render step (proxy + viscosity) along 6000 device positions: free space, descent",
-        "in the funnel, sliding on the prism. Target <= 200 us.",
+        "One render step (proxy + viscosity, HapticScene.force) along 6000 device positions: free",
+        "space, descent in the funnel, sliding on the prism; 5 interleaved rounds of the compiled",
+        f"step ({accel.status()}, omni.fast_render) and of the old numpy code (the fallback,",
+        "TELEOP_PURE_PYTHON=1). Target (issue 13) <= 100 us mean, <= 300 us p99.",
         "",
-        "| scene | triangles | grid mean / p99 [us] | all triangles mean / p99 [us] | ratio |",
-        "|---|---|---|---|---|",
+        "Wall time is what the loop sees (on a loaded machine it includes preemption); CPU time",
+        "(time.thread_time) is what the step itself costs.",
+        "",
+        "| scene | triangles | compiled wall mean / p99 [us] | old code wall mean / p99 [us] "
+        "| compiled CPU mean / p99 [us] | old code CPU mean / p99 [us] "
+        "| old / compiled (CPU mean) |",
+        "|---|---|---|---|---|---|---|",
     ]
-    for label, n, g, a in rows:
+    for label, n, g, a, gc_, ac in rows:
         lines.append(
-            f"| {label} | {n} | {g.mean():.0f} / {np.percentile(g, 99):.0f} | "
+            f"| {label} | {n} | {g.mean():.1f} / {np.percentile(g, 99):.1f} | "
             f"{a.mean():.0f} / {np.percentile(a, 99):.0f} | "
-            f"{a.mean() / g.mean():.2f} |"
+            f"{gc_.mean():.1f} / {np.percentile(gc_, 99):.1f} | "
+            f"{ac.mean():.0f} / {np.percentile(ac, 99):.0f} | {ac.mean() / gc_.mean():.1f} |"
         )
-    rate = 1.0 / periods.mean()
     lines += [
         "",
-        f"Haptic loop, simulated Sigma.7 and the full scene, publishing /HapticDev/pose at 1 kHz "
-        f"and /HapticDev/force at 100 Hz to a `rostopic hz` subscriber, haptic thread at "
-        f"{priority_note}, {len(periods)} periods:",
+        "Haptic loop, simulated Sigma.7 and the full scene, publishing /HapticDev/pose at 1 kHz "
+        "and /HapticDev/force at 100 Hz to a `rostopic hz` subscriber; the two settings run in "
+        f"interleaved rounds ({args.duration:g} s in all), the empty loop (the same pacing, no "
+        "work, no other thread: what the VM itself allows) for 10 s before them.",
         "",
-        "| mean rate [Hz] | p50 [ms] | p99 [ms] | worst [ms] | periods > 2 ms | targets |",
-        "|---|---|---|---|---|---|",
-        f"| {rate:.1f} | {np.percentile(periods, 50) * 1e3:.3f} | "
-        f"{np.percentile(periods, 99) * 1e3:.3f} | {periods.max() * 1e3:.3f} | {overruns} | "
-        ">= 1000 Hz, p99 <= 1.5 ms, worst <= 5 ms |",
-        f"| empty loop, same pacing, 10 s: {1.0 / baseline.mean():.1f} | "
+        "| loop | mean rate [Hz] | p50 [ms] | p99 [ms] | worst [ms] | periods > 2 ms per minute "
+        "| CPU of the process [% of a core] | GC passes > 0.5 ms (worst) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    notes = []
+    for label, (periods, _overruns, note, share, pauses) in variants.items():
+        minutes = periods.sum() / 60.0
+        slow = [p for _, p in pauses if p > 0.0005]
+        worst_gc = f"{len(slow)} ({max(p for _, p in pauses) * 1e3:.2f} ms)" if pauses else "0"
+        lines.append(
+            f"| {label} | {1.0 / periods.mean():.1f} | {np.percentile(periods, 50) * 1e3:.3f} | "
+            f"{np.percentile(periods, 99) * 1e3:.3f} | {periods.max() * 1e3:.2f} | "
+            f"{(periods > 0.002).sum() / minutes:.0f} | {share * 100:.0f} | {worst_gc} |"
+        )
+        notes.append(f"{label}: {note}")
+    lines += [
+        f"| empty loop (VM floor) | {1.0 / baseline.mean():.1f} | "
         f"{np.percentile(baseline, 50) * 1e3:.3f} | {np.percentile(baseline, 99) * 1e3:.3f} | "
-        f"{baseline.max() * 1e3:.3f} | {(baseline > 0.002).sum()} | what the VM itself allows |",
+        f"{baseline.max() * 1e3:.2f} | {(baseline > 0.002).sum() / (baseline.sum() / 60):.0f} "
+        "| - | - |",
+        "",
+        "Targets: >= 1000 Hz, p99 <= 1.5 ms, worst <= 5 ms. Scheduling: " + "; ".join(notes) + ".",
         "",
     ]
     text = "\n".join(lines)

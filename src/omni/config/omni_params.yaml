@@ -3,8 +3,9 @@
 device: sim                # sim | forcedimension
 haptic_feedback: true      # prism and guide forces (viscosity is always on, as in the thesis)
 loop_rate: 1000.0          # Hz, haptic loop
-spin_time: 0.0003          # s, busy-wait before each deadline (the rest of the period sleeps)
+spin_time: 0.00005         # s, busy-wait before each deadline (the rest of the period sleeps; 1 us timer slack)
 realtime_priority: 10      # SCHED_FIFO priority of the haptic thread (0: normal; refused -> normal, logged)
+others_priority: 5         # SCHED_FIFO of omni_node's other threads, below the haptic one, so a GIL holder is not preempted (0: normal)
 pose_decimation: 1         # publish /HapticDev/pose every N haptic steps (1: 1 kHz)
 force_decimation: 10       # publish /HapticDev/force every N haptic steps
 state_rate: 20.0           # Hz, /HapticDev/state
@@ -39,3 +40,6 @@ sim_mass: 0.3              # kg, simulated handle
 sim_friction: 1.0          # N s/m, simulated handle
 sim_hand_stiffness: 300.0  # N/m, simulated hand impedance
 sim_hand_damping: 5.0      # N s/m
+# Force Dimension device (device: forcedimension): an uninitialised Sigma.7 is refused unless
+fd_auto_init: false        # true: drd.autoInit() at start (THE DEVICE MOVES; announced first)
+fd_auto_init_delay: 3.0    # s, between the announcement (log, panel) and the motion

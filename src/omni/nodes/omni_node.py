@@ -8,10 +8,12 @@ Publishes /HapticDev/pose (PoseStamped, sigma7_base), /HapticDev/force (WrenchSt
 static prism/guide/sphere on latched /omni/scene_markers, real geometry), tf sigma7_base ->
 chai3d_world (static; the robot side publishes iiwa_link_0 -> sigma7_base) and sigma7_base ->
 sigma7_handle. With ~registration topic it first waits for the latched /kuka/ws_center and
-/kuka/home_pose (PoseStamped, iiwa_link_0). Subscribes /kuka/at_home (std_msgs/Bool), and with
+/kuka/home_pose (PoseStamped, iiwa_link_0). Subscribes /kuka/at_home (std_msgs/Bool), /kuka/state
+(KukaState: STOPPED or EMERGENCY takes MAIN_LOOP back to HOMING), and with
 the simulated device /HapticDev/sim_hand (PoseStamped: hand position held through the hand
 impedance; all-zero quaternion releases) and /HapticDev/sim_buttons (std_msgs/Int32 bitmask,
-bit 0 = button 1). Service /omni/set_feedback (std_srvs/SetBool).
+bit 0 = button 1). Services /omni/set_feedback (std_srvs/SetBool), /omni/start (std_srvs/Trigger:
+the same as a press of button 1).
 """
 
 import sys
@@ -24,7 +26,7 @@ import rospy
 import tf2_ros
 from geometry_msgs.msg import PoseStamped, WrenchStamped
 from std_msgs.msg import Bool, Int32
-from std_srvs.srv import SetBool, SetBoolResponse
+from std_srvs.srv import SetBool, SetBoolResponse, Trigger, TriggerResponse
 from visualization_msgs.msg import MarkerArray
 
 from kuka.config import ConfigError as KukaConfigError
@@ -41,8 +43,8 @@ from omni.mesh import MeshError, read_stl
 from omni.registration import RegistrationError, resolve_registration
 from omni.scene import build_scene, work_area_to_haptic
 from omni.sim_device import SimulatedSigma7
-from omni.state_machine import STATE_NAMES
-from teleop_msgs.msg import HapticState
+from omni.state_machine import MAIN_LOOP, STATE_NAMES
+from teleop_msgs.msg import HapticState, KukaState
 
 BASE, HANDLE, WORLD, ROBOT = "sigma7_base", "sigma7_handle", "chai3d_world", "iiwa_link_0"
 
@@ -119,8 +121,15 @@ class OmniNode:
                 cfg.sim_mass, cfg.sim_friction, cfg.sim_hand_stiffness, cfg.sim_hand_damping
             )
         else:
-            self.device = ForceDimensionDevice(spec)
+            self.device = ForceDimensionDevice(
+                spec,
+                auto_init=cfg.fd_auto_init,
+                announce=rospy.logwarn,
+                auto_init_delay=cfg.fd_auto_init_delay,
+            )
         self.device.open()
+        if isinstance(self.device, ForceDimensionDevice):
+            rospy.loginfo("omni: device %s", self.device.describe())
         rospy.loginfo(
             "omni: parameters %s; hole at %s m in sigma7_base",
             vars(cfg),
@@ -134,6 +143,7 @@ class OmniNode:
             cfg.spin_time,
             on_step=self._on_step,
             priority=cfg.realtime_priority,
+            others_priority=cfg.others_priority,
         )
         self.loop.start()  # before the timers, which watch it
         self._wire()
@@ -178,22 +188,38 @@ class OmniNode:
 
     def _wire(self):
         rospy.Subscriber("/kuka/at_home", Bool, self._on_at_home, queue_size=1)
+        rospy.Subscriber("/kuka/state", KukaState, self._on_kuka_state, queue_size=1)
         if isinstance(self.device, SimulatedSigma7):
             rospy.Subscriber("/HapticDev/sim_hand", PoseStamped, self._on_sim_hand, queue_size=1)
             rospy.Subscriber("/HapticDev/sim_buttons", Int32, self._on_sim_buttons, queue_size=1)
         rospy.Service("/omni/set_feedback", SetBool, self._on_set_feedback)
+        rospy.Service("/omni/start", Trigger, self._on_start)
         rospy.Timer(rospy.Duration(1.0 / self.cfg.state_rate), self._publish_state)
         rospy.Timer(rospy.Duration(1.0 / self.cfg.marker_rate), self._publish_markers)
 
     # --- haptic thread: cheap, pre-built messages only ---
     def _on_step(self, sample):
+        # Nothing is allocated per step but the floats: each message keeps its own stamp
+        # object, set in place (rospy serialises in publish(), so reuse is safe), and a step
+        # that publishes nothing returns at once.
         self.step_count += 1
-        stamp = rospy.Time.from_sec(sample.stamp)
+        pose_due = self.step_count % self.cfg.pose_decimation == 0
+        force_due = self.step_count % self.cfg.force_decimation == 0
+        if not (pose_due or force_due):
+            return
+        secs = int(sample.stamp)
+        nsecs = int(round((sample.stamp - secs) * 1e9))
+        if nsecs >= 1_000_000_000:
+            secs, nsecs = secs + 1, nsecs - 1_000_000_000
         try:
-            if self.step_count % self.cfg.pose_decimation == 0:
+            if pose_due:
+                stamp = self.pose_msg.header.stamp
+                stamp.secs, stamp.nsecs = secs, nsecs
                 cv.fill_pose(self.pose_msg, stamp, sample.position, sample.rotation)
                 self.pub_pose.publish(self.pose_msg)
-            if self.step_count % self.cfg.force_decimation == 0:
+            if force_due:
+                stamp = self.wrench_msg.header.stamp
+                stamp.secs, stamp.nsecs = secs, nsecs
                 cv.fill_wrench(self.wrench_msg, stamp, sample.force)
                 self.pub_force.publish(self.wrench_msg)
         except rospy.ROSException:  # topics closed while the node shuts down
@@ -203,6 +229,9 @@ class OmniNode:
     # --- ROS callbacks: they only hand values to the haptic thread ---
     def _on_at_home(self, msg):
         self.controller.robot_home = bool(msg.data)
+
+    def _on_kuka_state(self, msg):
+        self.controller.robot_halted = msg.mode in (KukaState.STOPPED, KukaState.EMERGENCY)
 
     def _on_sim_hand(self, msg):
         position, rotation = cv.hand_from_pose(msg)
@@ -215,6 +244,18 @@ class OmniNode:
         self.controller.set_feedback(req.data)
         rospy.loginfo("omni: haptic feedback %s", "on" if req.data else "off")
         return SetBoolResponse(success=True, message=f"feedback {'on' if req.data else 'off'}")
+
+    def _on_start(self, _req):
+        """Software start (the panel's Start, the keyboard): the same as a press of button 1."""
+        refused = self.controller.request_start()
+        deadline = rospy.get_time() + 1.0
+        while not refused and self.controller.machine.state != MAIN_LOOP:
+            if rospy.get_time() > deadline or self.loop.stopped:
+                refused = "the haptic loop did not take the start request within 1 s"
+                break
+            rospy.sleep(0.005)
+        rospy.loginfo("omni: /omni/start: %s", refused or "MAIN_LOOP")
+        return TriggerResponse(success=not refused, message=refused or "MAIN_LOOP")
 
     def _publish_state(self, _event):
         if self.loop.error is not None or self.loop.stopped:
@@ -253,7 +294,12 @@ class OmniNode:
         self.tf.sendTransform(cv.static_transform(stamp, BASE, HANDLE, tuple(s.position), q))
 
     def _log_priority(self, _event):
-        rospy.loginfo("omni: haptic thread at %s", self.loop.priority_note)
+        rospy.loginfo(
+            "omni: haptic thread at %s; %s; %s",
+            self.loop.priority_note,
+            self.loop.others_note,
+            self.scene.renderer.fast_note,
+        )
 
     def shutdown(self):
         self.loop.stop()

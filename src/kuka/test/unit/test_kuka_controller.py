@@ -73,6 +73,9 @@ def test_stop_request_holds_in_stopped(rig):
     controller.stop("stop requested on /kuka/stop")
     controller.step()
     assert controller.mode == Mode.STOPPED
+    deadline = time.monotonic() + 2.0  # the KST server answers at once, then ends its servo
+    while server.mode != "idle" and time.monotonic() < deadline:
+        time.sleep(0.001)
     assert server.mode == "idle"  # the servo was stopped
     assert "/kuka/stop" in controller.reason
 
@@ -87,18 +90,20 @@ def test_unsafe_command_is_not_sent(rig):
     T[:3, 3] = [3.0, 0.0, 0.1]  # unreachable: the IK cannot converge
     controller.set_target(T)
     controller.step()
-    assert controller.mode == Mode.STOPPED
+    assert controller.mode == Mode.EMERGENCY  # a failed safety check
     assert "IK did not converge" in controller.reason
-    np.testing.assert_array_equal(server.servo_target, sent)
+    # the halt holds where the robot is (its measured joints, within the servo law's lag of
+    # the last setpoint), never anywhere near a solution for the unreachable target
+    np.testing.assert_allclose(server.servo_target, sent, atol=2e-3)
 
 
-@pytest.mark.parametrize("rig", [{"nak_after": 8}, {"drop_after": 8}], indirect=True)
+@pytest.mark.parametrize("rig", [{"nak_after": 40}, {"drop_after": 40}], indirect=True)
 def test_nak_or_dropped_connection_ends_in_stopped_with_the_reason(rig):
     server, controller = rig
-    controller.connect_and_home()  # 6 commands
-    controller.set_target(TELEOP.home.tool_pose)
-    assert run(controller, lambda: controller.mode == Mode.STOPPED, timeout=10.0)
-    assert controller.reason
+    assert not controller.connect_and_home()  # the fault hits during the move home
+    assert controller.mode == Mode.STOPPED
+    assert "jp_" in controller.reason or "getJointsPositions" in controller.reason
+    assert controller.move_ended == 1 and controller.move_arrived == 0
 
 
 def test_guard_checks_are_wired_in(rig):
@@ -126,9 +131,9 @@ def test_shutdown_goes_home_and_closes(rig):
 def test_each_command_carries_its_target_stamp_to_the_server(rig):
     server, controller = rig
     sent, arrived = [], []
+    controller.connect_and_home()  # its setpoints are no teleoperation commands
     controller.on_command = lambda q, stamp: sent.append((np.round(q, 4), stamp))
     server.on_servo_command = lambda q, wall: arrived.append(q)
-    controller.connect_and_home()
     T = TELEOP.home.tool_pose.copy()
     for i in range(5):
         T[0, 3] += 0.001
@@ -143,16 +148,21 @@ def test_each_command_carries_its_target_stamp_to_the_server(rig):
 def test_calibration_move_then_a_new_home(rig):
     server, controller = rig
     controller.connect()
-    assert controller.mode == Mode.DISCONNECTED
+    assert controller.mode == Mode.HOMING
     q = TELEOP.home.joints.copy()
     q[0] += 0.2
-    controller.move_ptp(q, "calibrating")
+    assert controller.run_move(controller.request_move(q, "calibrating", Mode.HOMING))
     assert (controller.mode, controller.reason) == (Mode.HOMING, "calibrating")
+    controller.set_target(TELEOP.home.tool_pose)  # no teleoperation from the calibration pose
+    run(controller, lambda: False, timeout=0.2)
+    assert controller.mode == Mode.HOMING
+    server.wait_servo_settled()
     np.testing.assert_allclose(server.joints, q, atol=1e-4)
     moved = setupROS(CONFIG, TELEOP.ws_center + [0.01, 0.0, 0.0])
     controller.set_home(moved.home)
-    controller.go_home("going home")
+    assert controller.run_move(controller.request_home("going home"))
     assert (controller.mode, controller.reason) == (Mode.AT_HOME, "going home")
+    server.wait_servo_settled()
     assert tool_error(server, moved.home.tool_pose) < 1e-3
 
 
@@ -179,5 +189,108 @@ def test_far_jump_between_inside_targets_keeps_the_tool_inside_on_the_way(rig):
                 speeds.append(np.linalg.norm(p - last[0]) / max(time.monotonic() - last[1], 1e-4))
             last = (p, time.monotonic())
         assert tool_error(server, T) < 1e-3
-    assert worst < 0.5e-3, f"a measured tool tip was {worst * 1e3:.2f} mm outside"
+    # The KST servo law lags each joint nonlinearly (kuka.servo_law): the measured tip
+    # strays up to ~0.8 mm from the constrained setpoint path at max_tool_speed.
+    assert worst < 1.5e-3, f"a measured tool tip was {worst * 1e3:.2f} mm outside"
     assert np.median(speeds) <= CONFIG.max_tool_speed * 1.5
+
+
+def far_from_home():
+    q = TELEOP.home.joints.copy()
+    q[0] += 0.6
+    q[3] += 0.3
+    return q
+
+
+def test_stop_during_the_home_move_stops_it_and_nothing_moves_afterwards(rig):
+    server, controller = rig
+    controller.connect()
+    assert controller.run_move(controller.request_move(far_from_home(), "away", Mode.HOMING))
+    ticket = controller.request_home("going home")
+    started = time.monotonic()
+    assert run(controller, lambda: time.monotonic() - started > 0.4)
+    assert controller.mode == Mode.HOMING
+    sent = server.commands_received
+    controller.stop("stop requested on /kuka/stop")
+    controller.step()
+    assert controller.mode == Mode.STOPPED
+    assert controller.move_ended == ticket and controller.move_arrived < ticket
+    assert server.mode == "idle"  # the servo was stopped: nothing more is streamed
+    assert server.commands_received == sent + 3  # read, hold there, stopDirectServoJoints
+    q_stop = server.joints
+    run(controller, lambda: False, timeout=0.5)  # the loop goes on, STOPPED: no motion
+    np.testing.assert_allclose(server.joints, q_stop, atol=1e-9)
+    assert controller.mode == Mode.STOPPED
+    assert np.max(np.abs(server.joints - TELEOP.home.joints)) > 0.05  # not at home
+    # a new move is dropped in STOPPED unless a service allows it
+    assert not controller.run_move(controller.request_home("home"), timeout=1.0)
+    assert controller.run_move(controller.request_home("home", leave_halt=True))
+    assert controller.mode == Mode.AT_HOME
+
+
+def test_a_forbidden_target_holds_in_emergency_without_any_motion(rig):
+    server, controller = rig
+    controller.connect_and_home()
+    T = TELEOP.home.tool_pose.copy()
+    controller.set_target(T)
+    controller.step()
+    assert controller.mode == Mode.REAL_TIME
+    behind = T.copy()
+    behind[:2, 3] = -TELEOP.home.tool_position[:2]  # behind the base: rule 4
+    controller.set_target(behind)
+    controller.step()
+    assert controller.mode == Mode.EMERGENCY
+    assert "behind the base" in controller.reason
+    assert server.mode == "idle"
+    q = server.joints
+    for _ in range(3):  # targets, time-outs and stop requests: still no motion
+        controller.set_target(T)
+        controller.stop("stop")
+        run(controller, lambda: False, timeout=0.3)
+    assert controller.mode == Mode.EMERGENCY
+    np.testing.assert_allclose(server.joints, q, atol=1e-9)
+    assert not controller.run_move(controller.request_home("time-out home"), timeout=1.0)
+    assert controller.run_move(controller.request_home("reset", leave_halt=True))
+    assert controller.mode == Mode.AT_HOME
+
+
+def test_an_emergency_during_a_move_stops_it(rig):
+    server, controller = rig
+    controller.connect()
+    ticket = controller.request_move(far_from_home(), "calibrating", Mode.HOMING)
+    assert run(
+        controller, lambda: controller.mode == Mode.HOMING and controller.commanded is not None
+    )
+    run(controller, lambda: False, timeout=0.3)
+    controller.emergency("rule 4 on /kuka/workspace_status: behind the base")
+    controller.step()
+    assert (controller.mode, controller.move_arrived < ticket) == (Mode.EMERGENCY, True)
+    assert "rule 4" in controller.reason
+    assert server.mode == "idle"
+
+
+def test_joints_are_read_during_every_move(rig):
+    """/joint_states comes from controller.measured: it follows the robot during a move."""
+    server, controller = rig
+    controller.connect()
+    ticket = controller.request_move(far_from_home(), "calibrating", Mode.HOMING)
+    readings = []
+
+    def record():
+        readings.append(controller.measured.copy())
+        return controller.move_ended >= ticket
+
+    assert run(controller, record)
+    distinct = {tuple(np.round(r, 4)) for r in readings}
+    assert len(distinct) > 10
+
+
+def test_an_emergency_keeps_its_first_cause(rig):
+    _, controller = rig
+    controller.connect_and_home()
+    controller.emergency("rule 4: first")
+    controller.step()
+    for i in range(3):  # a forbidden stream at 1 kHz must not rewrite (and re-log) the reason
+        controller.emergency(f"rule 4: sample {i}")
+        controller.step()
+    assert (controller.mode, controller.reason) == (Mode.EMERGENCY, "rule 4: first")
