@@ -7,6 +7,7 @@
   <arg name="seed" doc="the trial's seed (the simulated operator's draws)"/>
   <arg name="out_dir" doc="the trial's directory: KukaTWS.csv, surface.npz, trajectory.npz, result.yaml"/>
   <arg name="kuka_config" default="$(find kuka)/config/kuka_params_rt.yaml" doc="kuka_params_rt.yaml"/>
+  <arg name="sim_world" default="$(find camera)/config/sim_world.yaml" doc="the trial's world (run_experiment.py writes a per-trial draw with modelled errors)"/>
   <arg name="record" default="false" doc="true: rosbag of the trial's topics into out_dir/trial.bag"/>
   <arg name="joint_states_rate" default="100.0"
        doc="kuka_test's /joint_states rate [Hz]: the removal carves between these samples (it measures the joints every 10 servo steps, so above 100 Hz repeats samples)"/>
@@ -21,14 +22,16 @@
     <!-- as make demo: the Python renderer at a low rate leaves the cores to the 1 kHz loops -->
     <arg name="camera_rgb_rate" value="3"/>
     <arg name="camera_depth_rate" value="1"/>
+    <arg name="operator_seed" value="$(arg seed)"/>
+    <arg name="sim_world" value="$(arg sim_world)"/>
   </include>
   <param name="kuka_test/publish_rate" value="$(arg joint_states_rate)"/>
-  <param name="sim_operator/seed" value="$(arg seed)"/>
 
   <arg name="joint_states_topic" default="/joint_states" doc="the measured joints the removal carves from (sensor_msgs/JointState)"/>
   <node pkg="experiments" type="material_removal.py" name="material_removal" output="screen" required="true">
     <param name="kuka_config" value="$(arg kuka_config)"/>
     <param name="joint_states_topic" value="$(arg joint_states_topic)"/>
+    <param name="sim_world" value="$(arg sim_world)"/>
     <param name="out_dir" value="$(arg out_dir)"/>
   </node>
 

@@ -60,13 +60,29 @@ class Calibration:
     mode: str  # "camera" | "CAD"
 
 
-class SimWorldModel:
-    """The simulated world of a trial and its calibration."""
+def draw_trial_world(seed, directory=None):
+    """The trial's world with modelled errors (experiments.world_model, config/world.yaml),
+    drawn from numpy's Generator of [seed, 1] (both engines draw the same); written as
+    directory/sim_world.yaml when a directory is given. Returns the sim-world mapping."""
+    from experiments.world_model import WorldConfig, draw_world, write_world
 
-    def __init__(self, files=None):
+    world = draw_world(WorldConfig.load(), np.random.default_rng([int(seed), 1])).world
+    if directory is not None:
+        write_world(world, Path(directory) / "sim_world.yaml")
+    return world
+
+
+class SimWorldModel:
+    """The simulated world of a trial and its calibration; ``world``: a sim-world mapping (a
+    trial's draw), or None for the file ``files.sim_world``."""
+
+    def __init__(self, files=None, world=None):
         self.files = files or WorldFiles.default()
         self.markers = MarkerConfig.load(self.files.markers)
-        self.world = SimWorld.load(self.files.sim_world, self.markers)
+        if world is None:
+            self.world = SimWorld.load(self.files.sim_world, self.markers)
+        else:
+            self.world = SimWorld.from_dict(world, self.markers, source="trial world")
         self.cad = CadConfig.load(self.files.cad)
         self.T_kuka_divot_mm = read_matrix(self.files.kuka_t_qr)
 
@@ -92,15 +108,24 @@ class SimWorldModel:
             chain = compute_chain(self.T_kuka_divot_mm, self.cad)
             return Calibration(mm_to_m(chain.T_kuka_ws), mm_to_m(chain.T_divot_cut), "CAD")
         q = calibration_joints(teleop, load_calibration_position())
-        T_cam = camera_pose(teleop, q, load_camera_in_flange())
+        T_cam = camera_pose(teleop, q, load_camera_in_flange())  # the nominal mount (tf)
+        if self.world.T_mount_error is not None:  # the true camera, as camera_node renders it
+            T_cam = T_cam @ self.world.T_mount_error
         clean = render_rgb(self.world.scene, T_cam, ACUSENSE_RGB, blur_sigma=BLUR_SIGMA)
         detector = MarkerDetector(self.markers, ACUSENSE_RGB.K)
         averager = RelativePoseAverager(self.markers.divot_id, self.markers.work_id, frames)
         rng = rng or np.random.default_rng(0)
+        seen = {}
         for _ in range(5 * frames):
             result = detector.detect(add_noise(clean, NOISE_STD, rng))
-            if averager.add({i: d.T_cam_marker for i, d in result.markers.items()}):
+            found = {i: d.T_cam_marker for i, d in result.markers.items()}
+            if self.markers.divot_id in found and self.markers.work_id in found:
+                seen = found
+            if averager.add(found):
                 break
-        relative = averager.result()  # RelativePoseError when the markers were not seen
-        chain = compute_chain(self.T_kuka_divot_mm, self.cad, m_to_mm(relative.T))
-        return Calibration(mm_to_m(chain.T_kuka_ws), relative.T, "camera")
+        T_rel = averager.result().T  # RelativePoseError when the markers were not seen
+        bias = self.world.detection  # the camera's perspective error (sim_camera_error.py)
+        if bias is not None:
+            T_rel = bias.apply(T_rel, seen[self.markers.divot_id], seen[self.markers.work_id], rng)
+        chain = compute_chain(self.T_kuka_divot_mm, self.cad, m_to_mm(T_rel))
+        return Calibration(mm_to_m(chain.T_kuka_ws), T_rel, "camera")

@@ -20,8 +20,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from experiments.calibration_sim import SimWorldModel
+from experiments.calibration_sim import SimWorldModel, draw_trial_world
 from experiments.operator import PHASES, OperatorParams, SimulatedOperator
+from experiments.operator_params import OperatorConfig
 from experiments.removal import ToolPathRemoval
 from experiments.servo import LockstepIiwa
 from experiments.station import HapticStation
@@ -58,11 +59,18 @@ class Trajectory:
         return {k: np.asarray(v) for k, v in vars(self).items()}
 
 
-def make_operator(hole_top, start, tool_rotation, seed, overrides=None):
-    """The simulated operator of a trial (experiments.operator's parameters, the trial's seed;
-    ``overrides``: {field: value}, e.g. a faster task for tests)."""
-    params = OperatorParams(**{**(overrides or {}), "seed": seed})
-    return SimulatedOperator(hole_top, start, tool_rotation, params)
+def operator_params(seed, overrides=None):
+    """The trial's operator: experiments/config/operator.yaml drawn with the trial's seed, as
+    sim_operator.py draws it (``overrides``: {field: value}, e.g. a faster task for tests)."""
+    params = OperatorParams.draw(OperatorConfig.load(), np.random.default_rng(seed))
+    return params.replace(**overrides) if overrides else params
+
+
+def make_operator(hole_top, start, tool_rotation, seed, overrides=None, hand_scale=1.0):
+    """The simulated operator of a trial (see operator_params)."""
+    return SimulatedOperator(
+        hole_top, start, tool_rotation, operator_params(seed, overrides), hand_scale=hand_scale
+    )
 
 
 class LockstepEngine:
@@ -70,7 +78,10 @@ class LockstepEngine:
 
     name = "lockstep"
 
-    def __init__(self, kuka_config_file=CONFIG_FILE, world=None, operator_overrides=None):
+    def __init__(
+        self, kuka_config_file=CONFIG_FILE, world=None, operator_overrides=None, draw_worlds=True
+    ):
+        self.draw_worlds = bool(draw_worlds)  # a world with modelled errors per trial
         self.operator_overrides = dict(operator_overrides or {})
         self.kuka_config_file = str(kuka_config_file)
         self.kuka_config = load_config(self.kuka_config_file)
@@ -90,7 +101,8 @@ class LockstepEngine:
             "ok",
         )
         rng = np.random.default_rng(seed)
-        world, cfg = self.world, self.kuka_config
+        cfg = self.kuka_config
+        world = SimWorldModel(world=draw_trial_world(seed)) if self.draw_worlds else self.world
         provisional = setupROS(cfg)
         cal = world.calibrate(configuration.camera_calibration, provisional, rng=rng)
         ws_center = cal.T_kuka_ws[:3, 3]
@@ -108,10 +120,24 @@ class LockstepEngine:
         robot = LockstepIiwa(teleop.model, teleop.home.joints)
         clock = [0.0]
         kuka = KukaController(robot, teleop, clock=lambda: clock[0])
-        kuka.connect()
-        kuka.go_home("going home")
+        kuka.connect()  # the robot starts at home: the move home is short, run in sim time
+        ticket = kuka.request_home("going home")
+        for k in range(int(60.0 / DT)):
+            clock[0] = k * DT
+            kuka.step()
+            robot.advance()
+            if kuka.move_ended >= ticket:
+                break
+        if kuka.mode != Mode.AT_HOME:
+            raise TrialStoppedError(f"kuka_test: not at home: {kuka.mode.name} {kuka.reason}")
+        t_home = clock[0]
         op = make_operator(
-            world.true_hole, mapping.anchor, mapping.tool_rotation, seed, self.operator_overrides
+            world.true_hole,
+            mapping.anchor,
+            mapping.tool_rotation,
+            seed,
+            self.operator_overrides,
+            mapping.scaling_factor,
         )
         removal = ToolPathRemoval(
             teleop.kinematics, world.T_block, 0.5 * cfg.tool_thickness, world.target_in_block[:2]
@@ -129,7 +155,7 @@ class LockstepEngine:
         tool = kin.fkine(robot.q)
         for k in range(steps):
             t = k * DT
-            clock[0] = t
+            clock[0] = t_home + DT + t
             hand = op.target(t, tool[:3, 3])
             station.device.set_hand_position(mapping.robot_to_haptic(hand))
             sample = station.step()
@@ -144,9 +170,9 @@ class LockstepEngine:
             T[:3, 3] = constrained.position
             kuka.set_target(T)
             kuka.step()
-            if kuka.mode == Mode.STOPPED:
-                raise TrialStoppedError(f"kuka_test: STOPPED: {kuka.reason}")
-            robot.advance(DT)
+            if kuka.mode in (Mode.STOPPED, Mode.EMERGENCY):
+                raise TrialStoppedError(f"kuka_test: {kuka.mode.name}: {kuka.reason}")
+            robot.advance()
             tool = kin.fkine(robot.q)
             tip = removal.add_tool_pose(tool)
             if k % RECORD_EVERY == 0:

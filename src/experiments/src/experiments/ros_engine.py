@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from experiments.calibration_sim import SimWorldModel
+from experiments.calibration_sim import SimWorldModel, draw_trial_world
 from experiments.lockstep import Trajectory, TrialStoppedError
 from experiments.runner import block_from_surface, load_surface, load_track
 from experiments.trial import TrialRow, evaluate
@@ -76,6 +76,7 @@ class RosEngine:
             f"out_dir:={directory}",
             f"kuka_config:={self.kuka_config_file}",
             f"record:={flag[self.record]}",
+            f"sim_world:={directory / 'sim_world.yaml'}",
         ]
 
     def run(self, configuration, trial, seed, progress=None):
@@ -85,6 +86,7 @@ class RosEngine:
         for name in RESULT_FILES:
             with contextlib.suppress(FileNotFoundError):
                 (directory / name).unlink()
+        world = SimWorldModel(world=draw_trial_world(seed, directory))  # as the lockstep's
         port = free_port()
         env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_HOME=str(directory))
         log_path = directory / "roslaunch.log"
@@ -124,15 +126,15 @@ class RosEngine:
         row.max_force_n = result["max_force_n"]
         try:
             centre = read_ws_center(directory / "KukaTWS.csv")[:3, 3]
-            row.calibration_error_mm = float(np.linalg.norm(centre - self.world.true_hole)) * 1e3
+            row.calibration_error_mm = float(np.linalg.norm(centre - world.true_hole)) * 1e3
         except WsCenterError:
             pass
         H, x0, y0, cell = load_surface(directory)
         block = block_from_surface(H, x0, y0, cell, 0.5 * self.kuka_config.tool_thickness)
-        from experiments.lockstep import make_operator  # the operator's intended depth
+        from experiments.lockstep import operator_params  # the operator's intended depth
 
-        depth = make_operator(np.zeros(3), np.zeros(3), np.eye(3), seed).params.depth
-        evaluate(row, block, self.world.target_in_block[:2], depth)
+        depth = operator_params(seed).depth
+        evaluate(row, block, world.target_in_block[:2], depth)
         t, tip, phase = load_track(directory)
         traj = Trajectory(list(t), list(phase), list(tip), list(tip), [0.0] * len(t))
         row.wall_time_s = time.perf_counter() - wall

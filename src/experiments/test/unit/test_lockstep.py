@@ -15,7 +15,8 @@ FAST = {  # the same task, quicker: 4 mm deep, faster moves, short dwells
     "side_offset": 0.006,
     "depth": 0.004,
     "speed": 0.03,
-    "drill_speed": 0.006,
+    "feed": 0.006,
+    "clear_cycles": 0,
     "dwell": 0.1,
 }
 
@@ -51,13 +52,12 @@ def test_the_same_seed_gives_the_same_trial(engine, ncnh):
 
 
 def test_haptic_feedback_holds_the_burr_on_the_guide(engine, ncnh):
-    """With the guide (SHNC, same seed, same CAD calibration) the hole sits at the calibrated
-    centre where the guide is; without it (NCNH) where the operator aimed (the true hole,
-    with the operator's aiming error)."""
+    """With the guide (SHNC: same seed, same world, same CAD calibration) the hole sits at the
+    calibrated centre where the guide is: its lateral error is at most the calibration's error
+    plus the guide's play (0.3 mm) and the tremor; the guide pushed (larger forces)."""
     shnc, _, _ = engine.run(CONFIGURATIONS["SHNC"], 0, 5)
     assert shnc.status == "ok"
-    assert shnc.max_force_n > ncnh[0].max_force_n  # the guide pushed
+    assert shnc.max_force_n > ncnh[0].max_force_n
     assert shnc.calibration_error_mm == pytest.approx(ncnh[0].calibration_error_mm)
-    ncnh_xy = np.array([ncnh[0].error_x_mm, ncnh[0].error_y_mm])
-    shnc_xy = np.array([shnc.error_x_mm, shnc.error_y_mm])
-    assert np.linalg.norm(shnc_xy - ncnh_xy) > 0.5
+    lateral = np.hypot(shnc.error_x_mm, shnc.error_y_mm)
+    assert lateral < shnc.calibration_error_mm + 0.5
