@@ -44,6 +44,8 @@ APT_PACKAGES=(
   # markerless registration: scipy's cKDTree for ICP (Open3D from PyPI would replace Debian's
   # numpy 1.24 by 1.26 and bring some 60 packages: docs/camera.md)
   python3-scipy
+  # experiments (chapter 7): plots (matplotlib); the scan's connected components use scipy.ndimage
+  python3-matplotlib
 )
 
 [[ -r /etc/debian_version ]] || fail "this script targets Debian 12 (bookworm); /etc/debian_version is missing"

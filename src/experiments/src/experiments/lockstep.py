@@ -1,0 +1,195 @@
+"""The lockstep engine: one trial of the whole simulated system in one process, simulated time.
+
+Each 1 ms period, in the order the running system's data flows (thesis 6, ARCHITECTURE):
+the operator's hand (experiments.operator, aiming at the TRUE hole they see, through the views:
+the robot's tool tip) -> the simulated Sigma.7 and the haptic rendering of the scene registered
+at the CALIBRATED workspace centre (experiments.station: omni's libraries) -> listener.py's
+mapping and workspace rules (kuka.mapping, kuka.workspace) -> kuka_test.py's controller
+(kuka.controller.KukaController: setpoint limiter, IK, command guard) -> the simulated robot's
+servo law (experiments.servo) -> the achieved tool tip through the kinematics -> material
+removal in the block's frame (experiments.material). The calibration before it runs the camera
+or CAD chain (experiments.calibration_sim). Deterministic for a seed: every random draw comes
+from the trial's seed, and nothing reads the wall clock.
+
+Nothing here branches on the configuration's name: only ``haptic_feedback`` (the station's
+switch) and ``camera_calibration`` (which chain) differ.
+"""
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from experiments.calibration_sim import SimWorldModel, draw_trial_world
+from experiments.operator import PHASES, OperatorParams, SimulatedOperator
+from experiments.operator_params import OperatorConfig
+from experiments.removal import ToolPathRemoval
+from experiments.servo import LockstepIiwa
+from experiments.station import HapticStation
+from experiments.trial import TrialRow, evaluate
+from kuka.config import CONFIG_FILE, load_config
+from kuka.controller import KukaController, Mode
+from kuka.setup_ros import setupROS
+from kuka.workspace import WorkspaceError
+
+DT = 0.001  # s: the haptic loop's and the robot server's period
+SETTLE = 0.5  # s simulated after the operator's DONE
+#: The trial ends once the operator withdraws and the tool tip is this far above the top face:
+#: the rest of the way back cuts nothing (saves ~40 % of a trial's time).
+END_CLEARANCE = 0.005  # m
+RECORD_EVERY = 10  # trajectory sample every N periods
+
+
+class TrialStoppedError(RuntimeError):
+    """The system stopped the trial (rule 4, the controller STOPPED)."""
+
+
+@dataclass
+class Trajectory:
+    """Samples every RECORD_EVERY periods: t [s], phase index, tool tip and hand target in
+    qr_cut [m], force on the handle [N]."""
+
+    t: list = field(default_factory=list)
+    phase: list = field(default_factory=list)
+    tip: list = field(default_factory=list)
+    target: list = field(default_factory=list)
+    force: list = field(default_factory=list)
+
+    def arrays(self):
+        return {k: np.asarray(v) for k, v in vars(self).items()}
+
+
+def operator_params(seed, overrides=None):
+    """The trial's operator: experiments/config/operator.yaml drawn with the trial's seed, as
+    sim_operator.py draws it (``overrides``: {field: value}, e.g. a faster task for tests)."""
+    params = OperatorParams.draw(OperatorConfig.load(), np.random.default_rng(seed))
+    return params.replace(**overrides) if overrides else params
+
+
+def make_operator(hole_top, start, tool_rotation, seed, overrides=None, hand_scale=1.0):
+    """The simulated operator of a trial (see operator_params)."""
+    return SimulatedOperator(
+        hole_top, start, tool_rotation, operator_params(seed, overrides), hand_scale=hand_scale
+    )
+
+
+class LockstepEngine:
+    """Runs trials; ``kuka_config_file`` kuka_params_rt.yaml; ``world``: SimWorldModel."""
+
+    name = "lockstep"
+
+    def __init__(
+        self, kuka_config_file=CONFIG_FILE, world=None, operator_overrides=None, draw_worlds=True
+    ):
+        self.draw_worlds = bool(draw_worlds)  # a world with modelled errors per trial
+        self.operator_overrides = dict(operator_overrides or {})
+        self.kuka_config_file = str(kuka_config_file)
+        self.kuka_config = load_config(self.kuka_config_file)
+        self.world = world or SimWorldModel()
+
+    def run(self, configuration, trial, seed, progress=None):
+        """(TrialRow, HeightFieldBlock, Trajectory) of one trial. ``progress(phase, t, total)``
+        is called every simulated second."""
+        wall = time.perf_counter()
+        row = TrialRow(
+            configuration.name,
+            trial,
+            seed,
+            self.name,
+            configuration.haptic_feedback,
+            configuration.camera_calibration,
+            "ok",
+        )
+        rng = np.random.default_rng(seed)
+        cfg = self.kuka_config
+        world = SimWorldModel(world=draw_trial_world(seed)) if self.draw_worlds else self.world
+        provisional = setupROS(cfg)
+        cal = world.calibrate(configuration.camera_calibration, provisional, rng=rng)
+        ws_center = cal.T_kuka_ws[:3, 3]
+        row.calibration_error_mm = float(np.linalg.norm(ws_center - world.true_hole)) * 1e3
+        teleop = setupROS(cfg, ws_center)
+        station = HapticStation(
+            cfg,
+            self.kuka_config_file,
+            ws_center,
+            teleop.home.tool_position,
+            configuration.haptic_feedback,
+            DT,
+        )
+        mapping = teleop.mapping
+        robot = LockstepIiwa(teleop.model, teleop.home.joints)
+        clock = [0.0]
+        kuka = KukaController(robot, teleop, clock=lambda: clock[0])
+        kuka.connect()  # the robot starts at home: the move home is short, run in sim time
+        ticket = kuka.request_home("going home")
+        for k in range(int(60.0 / DT)):
+            clock[0] = k * DT
+            kuka.step()
+            robot.advance()
+            if kuka.move_ended >= ticket:
+                break
+        if kuka.mode != Mode.AT_HOME:
+            raise TrialStoppedError(f"kuka_test: not at home: {kuka.mode.name} {kuka.reason}")
+        t_home = clock[0]
+        op = make_operator(
+            world.true_hole,
+            mapping.anchor,
+            mapping.tool_rotation,
+            seed,
+            self.operator_overrides,
+            mapping.scaling_factor,
+        )
+        removal = ToolPathRemoval(
+            teleop.kinematics, world.T_block, 0.5 * cfg.tool_thickness, world.target_in_block[:2]
+        )
+        to_block = removal.to_block
+        traj = Trajectory()
+        kin = teleop.kinematics
+        # homing: the robot reports home, the operator presses button 1 (a press: an edge)
+        station.controller.robot_home = True
+        for buttons in (0, 1, 0):
+            station.device.set_buttons(buttons)
+            station.step()
+        max_force, violations = 0.0, 0
+        steps = int(np.ceil((op.duration + SETTLE) / DT))
+        tool = kin.fkine(robot.q)
+        for k in range(steps):
+            t = k * DT
+            clock[0] = t_home + DT + t
+            hand = op.target(t, tool[:3, 3])
+            station.device.set_hand_position(mapping.robot_to_haptic(hand))
+            sample = station.step()
+            max_force = max(max_force, float(np.linalg.norm(sample.force)))
+            raw = mapping.haptic_to_robot(sample.position)
+            try:
+                constrained = teleop.workspace.getConstrainedPosition(raw)
+            except WorkspaceError as e:
+                raise TrialStoppedError(f"listener: {e} (thesis 6.1.4 rule 4)") from e
+            violations += int(not constrained.inside)
+            T = teleop.home.tool_pose.copy()
+            T[:3, 3] = constrained.position
+            kuka.set_target(T)
+            kuka.step()
+            if kuka.mode in (Mode.STOPPED, Mode.EMERGENCY):
+                raise TrialStoppedError(f"kuka_test: {kuka.mode.name}: {kuka.reason}")
+            robot.advance()
+            tool = kin.fkine(robot.q)
+            tip = removal.add_tool_pose(tool)
+            if k % RECORD_EVERY == 0:
+                traj.t.append(t)
+                traj.phase.append(PHASES.index(op.phase(t)))
+                traj.tip.append(tip)
+                traj.target.append(to_block(hand))
+                traj.force.append(float(np.linalg.norm(sample.force)))
+            if progress is not None and k % 1000 == 0:
+                progress(op.phase(t), t, steps * DT)
+            if tip[2] > END_CLEARANCE and op.phase(t) in ("WITHDRAW", "DONE"):
+                break
+        block = removal.block
+        block.flush()
+        row.duration_s = t
+        row.workspace_violations = violations
+        row.max_force_n = max_force
+        evaluate(row, block, world.target_in_block[:2], op.params.depth)
+        row.wall_time_s = time.perf_counter() - wall
+        return row, block, traj
