@@ -25,8 +25,11 @@
   <arg name="camera_depth_rate" default="10.0" doc="simulated depth and point-cloud rate [Hz] (Acusense 10)"/>
   <arg name="omni_required" default="true" doc="false: the system keeps running when omni_node ends (the robot's watchdog takes it home)"/>
   <arg name="publish_commands" default="false" doc="true: publish /kuka/command and /sim_iiwa/command for the latency report"/>
+  <arg name="machine_role" default="both"
+       doc="both: everything on this machine; robot_pc: the robot side and the camera (omni_node runs on the haptic station); haptic_station: omni_node (and the simulated operator) only. Two machines: README"/>
+  <arg name="_machine_role_valid" value="$(eval machine_role if machine_role in ('both', 'robot_pc', 'haptic_station') else _fail_machine_role_must_be_both_robot_pc_or_haptic_station)"/>
 
-  <include file="$(find kuka)/launch/kuka.launch">
+  <include if="$(eval machine_role in ('both', 'robot_pc'))" file="$(find kuka)/launch/kuka.launch">
     <arg name="sim" value="$(arg sim)"/>
     <arg name="robot" value="$(arg robot)"/>
     <arg name="robot_ip" value="$(arg robot_ip)"/>
@@ -38,7 +41,7 @@
     <arg name="publish_commands" value="$(arg publish_commands)"/>
   </include>
 
-  <include file="$(find camera)/launch/camera.launch">
+  <include if="$(eval machine_role in ('both', 'robot_pc'))" file="$(find camera)/launch/camera.launch">
     <arg name="driver" value="$(arg camera_driver)"/>
     <arg name="camera_calibration" value="$(arg camera_calibration)"/>
     <arg name="output_csv" value="$(arg output_dir)/KukaTWS.csv"/>
@@ -48,7 +51,7 @@
     <arg name="depth_rate" value="$(arg camera_depth_rate)"/>
   </include>
 
-  <include file="$(find omni)/launch/omni_node.launch">
+  <include if="$(eval machine_role in ('both', 'haptic_station'))" file="$(find omni)/launch/omni_node.launch">
     <arg name="device" value="$(arg device)"/>
     <arg name="haptic_feedback" value="$(arg haptic_feedback)"/>
     <arg name="kuka_config" value="$(arg kuka_config)"/>
@@ -56,7 +59,7 @@
     <arg name="required" value="$(arg omni_required)"/>
   </include>
 
-  <node if="$(arg operator)" pkg="experiments" type="sim_operator.py" name="sim_operator" output="screen">
+  <node if="$(eval arg('operator') and machine_role in ('both', 'haptic_station'))" pkg="experiments" type="sim_operator.py" name="sim_operator" output="screen">
     <param name="kuka_config" value="$(arg kuka_config)"/>
   </node>
 
