@@ -10,8 +10,9 @@ FROM ${BASE}
 
 ENV DEBIAN_FRONTEND=noninteractive LANG=C.UTF-8
 # make and ca-certificates are what the README's two commands assume on a host (pip uses https).
+# apt-get clean: a debootstrapped base, unlike Debian's registry image, keeps the .deb files.
 RUN apt-get update && apt-get install -y --no-install-recommends make ca-certificates \
-    && rm -rf /var/lib/apt/lists/*
+    && apt-get clean && rm -rf /var/lib/apt/lists/*
 
 WORKDIR /ws
 # The Debian and PyPI packages first, in a layer of their own: a change to the code rebuilds
@@ -23,7 +24,7 @@ COPY requirements.txt constraints.txt /ws/
 # -v /etc/ssl/certs/ca-certificates.crt:/run/host-ca.crt:ro, --build-arg PIP_INDEX_URL=...
 ARG PIP_CERT
 ARG PIP_INDEX_URL
-RUN scripts/setup.sh --no-build && rm -rf /var/lib/apt/lists/* /root/.cache/pip
+RUN scripts/setup.sh --no-build && apt-get clean && rm -rf /var/lib/apt/lists/* /root/.cache/pip
 
 # The workspace itself (.dockerignore leaves out the host's build/, devel/ and .venv/).
 COPY . /ws
