@@ -9,6 +9,7 @@ ROS_HOSTNAME) is wrong, within a bounded time (each look-up and connection has a
 
     scripts/ros_net_check.py              # the variables, the master, every registered node
     scripts/ros_net_check.py --no-master  # before the master runs (the robot PC, first)
+    scripts/ros_net_check.py --wait-for /omni_node --wait 60   # the other machine joined?
 
 Exit 0: no problem found (warnings may be printed); 1: a problem, named on its own line.
 """
@@ -19,6 +20,7 @@ import ipaddress
 import os
 import socket
 import sys
+import time
 import urllib.parse
 import xmlrpc.client
 
@@ -176,10 +178,29 @@ def check_nodes(report, uri, timeout):
         report.ok(f"{node} reachable at {node_uri}")
 
 
+def wait_for_node(report, uri, node, seconds, timeout):
+    """Poll the master until `node` is registered (True) or `seconds` [s] have passed."""
+    deadline = time.monotonic() + seconds
+    while True:
+        try:
+            code, _, _ = master_proxy(uri, timeout).lookupNode("/ros_net_check", node)
+            if code == 1:
+                report.ok(f"{node} is registered with the master at {uri}")
+                return True
+        except (OSError, xmlrpc.client.Error):
+            pass  # the master may still be starting
+        if time.monotonic() > deadline:
+            report.error(f"{node} did not register with the master at {uri} within {seconds:g} s")
+            return False
+        time.sleep(0.5)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--no-master", action="store_true", help="check the variables only")
     parser.add_argument("--timeout", type=float, default=3.0, help="per look-up/connection [s]")
+    parser.add_argument("--wait-for", default="", metavar="NODE", help="first wait for NODE")
+    parser.add_argument("--wait", type=float, default=60.0, help="--wait-for: how long [s]")
     args = parser.parse_args(argv)
     if not 0.1 <= args.timeout <= 60.0:
         parser.error(f"--timeout {args.timeout}: must be within [0.1, 60] s")
@@ -191,7 +212,10 @@ def main(argv=None):
     master = check_master_uri(report, uri, args.timeout)
     master_local = master is not None and any(is_local_address(a) for a in master[2])
     check_own_name(report, master_local, args.timeout)
-    if master is not None and not args.no_master:
+    check_master = master is not None and not args.no_master
+    if check_master and args.wait_for:
+        check_master = wait_for_node(report, uri, args.wait_for, args.wait, args.timeout)
+    if check_master:
         check_nodes(report, uri, args.timeout)
     if report.errors:
         print(f"ros_net_check: FAILED ({report.errors} problems)", flush=True)

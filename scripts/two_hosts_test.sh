@@ -116,36 +116,39 @@ else
 fi
 
 # --- the robot PC, then the haptic station, as the README says ---------------------------
-on robot "scripts/ros_net_check.py --no-master && exec roslaunch launch/full_system.launch \
-  machine_role:=robot_pc camera_rgb_rate:=3 camera_depth_rate:=1" >"$LOG/robot.log" 2>&1 &
-up=0
-for _ in $(seq 120); do
-  on robot "rosnode list 2>/dev/null | grep -q /kuka_test" && { up=1; break; }
-  sleep 1
-done
-((up)) && say "robot PC up (master, kuka_test)" || say "robot PC: kuka_test not registered after 120 s"
+# The master first, on its own: roslaunch gives a master it starts itself only 10 s to answer,
+# too short on a loaded machine. A loaded machine also starts Python slowly: one waiting
+# process each below, not a poll per second.
+on robot "scripts/ros_net_check.py --no-master && exec roscore" >"$LOG/robot_master.log" 2>&1 &
+on robot "scripts/ros_net_check.py --wait-for /rosout --wait 120" >"$LOG/robot_up.log" 2>&1 ||
+  say "robot PC: $(grep ERROR "$LOG/robot_up.log" | head -n 2)"
+on robot "exec roslaunch launch/full_system.launch machine_role:=robot_pc camera_rgb_rate:=3 \
+  camera_depth_rate:=1" >"$LOG/robot.log" 2>&1 &
+if on robot "scripts/ros_net_check.py --wait-for /kuka_test --wait 300" >"$LOG/robot_up.log" 2>&1; then
+  say "robot PC up (master, kuka_test)"
+else
+  say "robot PC: $(grep ERROR "$LOG/robot_up.log" | head -n 2)"
+fi
 on station "scripts/ros_net_check.py; exec roslaunch launch/full_system.launch machine_role:=haptic_station" \
   >"$LOG/station.log" 2>&1 &
+# the robot PC's view: omni_node registered, and every node reachable by the name it advertises
 registered=0
-for _ in $(seq 60); do
-  on robot "rosnode list 2>/dev/null | grep -q /omni_node" && { registered=1; break; }
-  sleep 1
-done
-if ((registered)); then
-  pass "the station's omni_node registered with the robot PC's master ($MASTER_URI)"
+if on robot "scripts/ros_net_check.py --wait-for /omni_node --wait 120" >"$LOG/net_check_robot.log" 2>&1; then
+  registered=1
+  pass "the station's omni_node registered with the robot PC's master; ros_net_check on the robot PC: $(grep -c 'reachable at' "$LOG/net_check_robot.log") nodes reachable by the names they advertise"
+elif grep -q "/omni_node is registered" "$LOG/net_check_robot.log"; then
+  registered=1
+  fail "ros_net_check on the robot PC: $(grep ERROR "$LOG/net_check_robot.log" | head -n 3)"
 else
-  fail "the station's omni_node did not register with the robot PC's master within 60 s"
+  fail "the station's omni_node did not register with the robot PC's master within 120 s"
 fi
 
 if ((registered)); then
-  sleep 5  # the other nodes register
-  for host in robot station; do
-    if on "$host" "scripts/ros_net_check.py" >"$LOG/net_check_$host.log" 2>&1; then
-      pass "ros_net_check on the $host side: $(grep -c 'reachable at' "$LOG/net_check_$host.log") nodes reachable by the names they advertise"
-    else
-      fail "ros_net_check on the $host side: $(grep ERROR "$LOG/net_check_$host.log" | head -n 3)"
-    fi
-  done
+  if on station "scripts/ros_net_check.py" >"$LOG/net_check_station.log" 2>&1; then
+    pass "ros_net_check on the station: $(grep -c 'reachable at' "$LOG/net_check_station.log") nodes reachable by the names they advertise"
+  else
+    fail "ros_net_check on the station: $(grep ERROR "$LOG/net_check_station.log" | head -n 3)"
+  fi
   # the station cuts its own end of the link: the robot PC sees the carrier go, like a cable
   link_down="ip -n $STATION link set vs$$ down"
   on station "python tests/two_hosts_check.py latency --seconds 10 --timeout 400 --figures '$LOG/latency_station.json'" \

@@ -52,7 +52,10 @@ def master():
         server.register_function(
             lambda caller: (1, "", [[["/topic", sorted(uris)]], [], []]), "getSystemState"
         )
-        server.register_function(lambda caller, node: (1, "", uris[node]), "lookupNode")
+        server.register_function(
+            lambda caller, node: (1, "", uris[node]) if node in uris else (-1, "unknown", ""),
+            "lookupNode",
+        )
         threading.Thread(target=server.serve_forever, daemon=True).start()
         servers.append(server)
         return f"http://127.0.0.1:{server.server_address[1]}"
@@ -132,3 +135,12 @@ def test_a_correct_set_up_passes(unknown_names, master, monkeypatch, capsys):
     assert ros_net_check.main([]) == 0
     out = capsys.readouterr().out
     assert "2 nodes registered" in out and out.rstrip().endswith("PASSED")
+
+
+def test_wait_for_names_a_node_that_never_registers(unknown_names, master, monkeypatch, capsys):
+    uri = master({"/kuka_test": "http://127.0.0.1:{port}/"})
+    monkeypatch.setenv("ROS_MASTER_URI", uri)
+    monkeypatch.setenv("ROS_IP", "127.0.0.1")
+    assert ros_net_check.main(["--wait-for", "/kuka_test", "--wait", "1"]) == 0
+    assert ros_net_check.main(["--wait-for", "/omni_node", "--wait", "1"]) == 1
+    assert "/omni_node did not register with the master" in capsys.readouterr().out
