@@ -9,9 +9,9 @@
 #   sudo scripts/two_hosts_test.sh --omit-env ROS_IP        # leave variables out: must fail
 #   sudo scripts/two_hosts_test.sh --omit-env ROS_MASTER_URI,ROS_IP
 #
-# Needs root (ip netns), iproute2 and a built workspace (scripts/setup.sh). Every address it
-# uses lives only inside the two namespaces it creates (198.18.0.0/24, the range RFC 2544 sets
-# aside for such tests); they are deleted on exit, on failure and on Ctrl-C.
+# Needs root (ip netns) and iproute2; builds the workspace first if needed (scripts/setup.sh).
+# Every address it uses lives only inside the two namespaces it creates (198.18.0.0/24, the
+# range RFC 2544 sets aside for such tests); they are deleted on exit, on failure and on Ctrl-C.
 # Logs and figures: build/two_hosts/. Exit 0 only when every check passed.
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -19,7 +19,7 @@ OMIT=""
 while (($#)); do
   case "$1" in
     --omit-env) OMIT="${2:?--omit-env needs ROS_MASTER_URI, ROS_IP or both (comma-separated)}"; shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "two_hosts_test: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -28,7 +28,10 @@ for v in ${OMIT//,/ }; do
 done
 [[ $EUID -eq 0 ]] || { echo "two_hosts_test: run as root (network namespaces need it)" >&2; exit 2; }
 command -v ip >/dev/null || { echo "two_hosts_test: needs iproute2 (apt-get install iproute2)" >&2; exit 2; }
-[[ -r "$ROOT/devel/setup.bash" ]] || { echo "two_hosts_test: build first: scripts/setup.sh" >&2; exit 2; }
+if [[ ! -r "$ROOT/devel/setup.bash" ]]; then  # a clean clone: the README's set-up first
+  echo "two_hosts_test: no build yet: scripts/setup.sh"
+  nice -n 10 "$ROOT/scripts/setup.sh" || { echo "two_hosts_test: scripts/setup.sh failed" >&2; exit 2; }
+fi
 
 ROBOT=th-robot-$$ STATION=th-station-$$   # namespace names, unique per run
 ROBOT_ADDR=198.18.0.1 STATION_ADDR=198.18.0.2
@@ -66,13 +69,14 @@ make_host() {  # namespace, /etc/hosts lines, address, veth
   mkdir -p "/etc/netns/$1"
   printf '%b' "$2" >"/etc/netns/$1/hosts"
   printf 'options timeout:1 attempts:1\n' >"/etc/netns/$1/resolv.conf"
-  ip link set "$4" netns "$1"
   ip -n "$1" link set lo up
   ip -n "$1" addr add "$3/24" dev "$4"
   ip -n "$1" link set "$4" up
 }
 ip netns add "$ROBOT" && ip netns add "$STATION" || { echo "two_hosts_test: ip netns add failed" >&2; exit 1; }
-ip link add "vr$$" type veth peer name "vs$$" || { echo "two_hosts_test: veth failed" >&2; exit 1; }
+# made inside the namespaces: the host's own network never sees either end
+ip link add "vr$$" netns "$ROBOT" type veth peer name "vs$$" netns "$STATION" ||
+  { echo "two_hosts_test: veth failed" >&2; exit 1; }
 make_host "$ROBOT" "127.0.0.1\tlocalhost\n$ROBOT_ADDR\trobot-pc\n" "$ROBOT_ADDR" "vr$$"
 make_host "$STATION" "127.0.0.1\tlocalhost\n127.0.1.1\thaptic-station\n$ROBOT_ADDR\trobot-pc\n" "$STATION_ADDR" "vs$$"
 say "robot PC $ROBOT_ADDR ($ROBOT), haptic station $STATION_ADDR ($STATION), veth vr$$ <-> vs$$"
@@ -143,6 +147,15 @@ else
   fail "the station's omni_node did not register with the robot PC's master within 120 s"
 fi
 
+# What each host exposes: its listening TCP sockets, by local address (ss, from iproute2).
+exposed() {
+  ip netns exec "$1" ss -Hltn | awk '{n = split($4, a, ":"); port = a[n]; sub(":" port "$", "", $4);
+    count[$4]++; if (port == 11311) master = " (master " $4 ":11311)"}
+    END {for (k in count) printf "%s %d ports; ", k, count[k]; print master}'
+}
+say "listening on the robot PC: $(exposed "$ROBOT")"
+say "listening on the station: $(exposed "$STATION")"
+
 if ((registered)); then
   if on station "scripts/ros_net_check.py" >"$LOG/net_check_station.log" 2>&1; then
     pass "ros_net_check on the station: $(grep -c 'reachable at' "$LOG/net_check_station.log") nodes reachable by the names they advertise"
@@ -160,8 +173,12 @@ if ((registered)); then
     pass "the station drives the robot; the watchdog homes it when the station's link goes down"
   else
     fail "drive: $(grep -E 'FAILED|Error' "$LOG/check_robot.log" | tail -n 2)"
+    pkill -TERM -P "$station_check"  # its child, waiting for a MAIN_LOOP that will not come
+    wait "$station_check"
   fi
-  if wait "$station_check"; then
+  if ((failed)); then
+    say "latency on the station: not measured (a check failed)"
+  elif wait "$station_check"; then
     pass "latency baseline on the station: $(grep -o '{.*}' "$LOG/check_station.log" | tail -n 1)"
   else
     fail "latency on the station: $(tail -n 2 "$LOG/check_station.log")"
