@@ -9,7 +9,8 @@
 #
 # Heavy (about 1 GB of packages, a full test run): it runs under `nice -n 15`. The image's runs
 # have no network at all (--network none); the build uses the host's, for Debian and PyPI.
-# Logs and figures: build/container/. Exit 0 only when the build, make test and make demo passed.
+# Logs and figures: build/container/ (each run's build/ folder copied out: test results, logs).
+# Exit 0 only when the build, make test and make demo passed.
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 CACHE="$ROOT/build/container"
@@ -88,9 +89,15 @@ size_mb=$(($(podman image inspect --format '{{.Size}}' "$IMAGE") / 1000000))
 say "image $IMAGE: ${size_mb} MB, built in ${build_s} s"
 
 # --- make test and make demo inside, with no network ------------------------------------
-run_in() {  # log name, command...
-  local log="$CACHE/$1.log"; shift
-  "${NICE[@]}" podman "${GLOBAL[@]}" run --rm --network none "${RUNFLAGS[@]}" "$IMAGE" "$@" >"$log" 2>&1
+run_in() {  # name, command...: output in build/container/NAME.log, the container's build/
+  local name="$1" rc; shift  # (test results, logs) copied to build/container/NAME/
+  podman rm -f "iiwa-$name" >/dev/null 2>&1
+  "${NICE[@]}" podman "${GLOBAL[@]}" run --name "iiwa-$name" --network none "${RUNFLAGS[@]}" "$IMAGE" \
+    "$@" >"$CACHE/$name.log" 2>&1
+  rc=$?
+  rm -rf "${CACHE:?}/$name" && podman cp "iiwa-$name:/ws/build" "$CACHE/$name" >/dev/null 2>&1
+  podman rm -f "iiwa-$name" >/dev/null 2>&1
+  return $rc
 }
 status=0
 start=$SECONDS
