@@ -6,6 +6,7 @@
 #   sudo scripts/container_test.sh             # base image (once), image, make test, make demo
 #   sudo scripts/container_test.sh --no-demo   # image and make test only
 #   sudo scripts/container_test.sh --new-base  # debootstrap the base again
+#   sudo scripts/container_test.sh --base-only # only the offline base (and whether podman runs)
 #
 # Heavy (about 1 GB of packages, a full test run): it runs under `nice -n 15`. The image's runs
 # have no network at all (--network none); the build uses the host's, for Debian and PyPI.
@@ -15,12 +16,13 @@ set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 CACHE="$ROOT/build/container"
 BASE=localhost/debian:bookworm IMAGE=localhost/iiwa-teleop
-DEMO=1 NEW_BASE=0
+DEMO=1 NEW_BASE=0 BASE_ONLY=0
 for arg in "$@"; do
   case "$arg" in
     --no-demo) DEMO=0 ;;
     --new-base) NEW_BASE=1 ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    --base-only) BASE_ONLY=1 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "container_test: unknown argument $arg (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -51,7 +53,7 @@ if ((NEW_BASE)) || ! podman image exists "$BASE"; then
   "${NICE[@]}" debootstrap --variant=minbase bookworm "$CACHE/rootfs" ${DEBIAN_MIRROR:+"$DEBIAN_MIRROR"} \
     >"$CACHE/debootstrap.log" 2>&1 || die "debootstrap (see $CACHE/debootstrap.log)"
   tar -C "$CACHE/rootfs" -c . | "${NICE[@]}" podman import --change 'CMD ["/bin/bash"]' - "$BASE" \
-    >/dev/null || die "podman import"
+    >"$CACHE/import.log" 2>&1 || die "podman import (see $CACHE/import.log)"
   rm -rf "$CACHE/rootfs"
   say "base image $BASE made in $((SECONDS - start)) s"
 else
@@ -71,6 +73,7 @@ if ! err=$(probe); then
   err2=$(probe) || die "podman run fails also with ${GLOBAL[*]} ${RUNFLAGS[*]}: $err2"
   say "podman runs with: ${GLOBAL[*]} ${RUNFLAGS[*]}"
 fi
+((BASE_ONLY)) && { say "base image $BASE runs: PASSED"; exit 0; }
 
 # --- the image -------------------------------------------------------------------------
 # A host whose https goes through an inspecting proxy has its CA in PIP_CERT: pass it in for
