@@ -1,12 +1,12 @@
 <launch>
   <!-- The whole platform of the thesis (chapters 4, 6, 7): robot, haptic station, camera.
-       Sequence: camera calibration at the calibration pose (camera_calibration:=true) or the
-       CAD values -> workspace centre (/kuka/ws_center, KukaTWS.csv) and home pose -> robot PTP
+       Sequence: camera calibration at the calibration pose (camera_calibration:=true, or
+       markerless: the block model registered to the depth images) or the CAD values -> workspace centre (/kuka/ws_center, KukaTWS.csv) and home pose -> robot PTP
        home while the haptic handle is held at its origin (HOMING) -> MAIN_LOOP when the user
        presses button 1. Everything is simulated by default; real hardware is chosen here. -->
   <arg name="sim" default="true"
        doc="true: simulated iiwa (KST protocol on 127.0.0.1) and, with device:=sim and camera_driver:=sim, no hardware at all; false: the real robot at robot_ip"/>
-  <arg name="robot" default="LBR7R800" doc="LBR7R800 | LBR14R820; must match `robot` in kuka_config"/>
+  <arg name="robot" default="LBR7R800" doc="LBR7R800 | LBR14R820; must be `robot` in kuka_config (a mismatch stops the launch, naming both)"/>
   <arg name="robot_ip" default="" doc="robot controller address (the KST server); required when sim is false"/>
   <arg name="port" default="$(eval 0 if arg('sim') else 30001)"
        doc="KST server TCP port, 1..65535 (the real server's is 30001); with sim the default 0 lets the simulator pick a free port"/>
@@ -16,18 +16,31 @@
        doc="sim (simulated Acusense rendering the sim world from tf) | real (run your camera's ROS driver, see docs/camera.md); default follows sim"/>
   <arg name="haptic_feedback" default="true" doc="prism and guide forces at start (viscosity is always on); /omni/set_feedback switches them"/>
   <arg name="camera_calibration" default="true"
-       doc="true: camera mode (move to the calibration pose, measure T_DIVOT^CUT with the markers); false: CAD mode (65 mm along x)"/>
+       doc="true: camera mode (move to the calibration pose, measure T_DIVOT^CUT with the markers); false: CAD mode (65 mm along x); markerless: move to markerless_calibration_position and register the block's CAD model to the depth images (no markers)"/>
+  <arg name="markerless_calibration_position" default="[679.5, -234.6, 209.2]"
+       doc="camera_calibration:=markerless: tool-tip position [mm] in iiwa_link_0 (tool facing down) at which the depth camera is 0.32 m above the CAD place of the work block and sees all of it (docs/camera.md)"/>
   <arg name="rviz" default="$(eval optenv('DISPLAY', '') != '')" doc="open the three rviz views (default: when a display exists)"/>
   <arg name="operator" default="false" doc="true: the simulated operator (sim_operator.py) does the task on the simulated handle"/>
   <arg name="kuka_config" default="$(find kuka)/config/kuka_params_rt.yaml" doc="kuka_params_rt.yaml (thesis Table 3)"/>
-  <arg name="output_dir" default="$(optenv ROS_HOME /tmp)" doc="where computation.py writes KukaTWS.csv for this run (mm)"/>
-  <arg name="camera_rgb_rate" default="15.0" doc="simulated camera RGB rate [Hz] (Acusense 15); each moving 1600x1200 frame costs ~0.3 s of CPU in Python"/>
+  <arg name="output_dir" default="$(optenv ROS_HOME /tmp)" doc="where computation.py writes KukaTWS.csv for this run (mm) and the recorder its bags"/>
+  <arg name="camera_rgb_rate" default="15.0" doc="simulated camera RGB rate [Hz] (Acusense 15); a 1600x1200 frame costs about 20 ms of CPU while the camera moves, about 5 ms while it stands (docs/benchmarks.md)"/>
   <arg name="camera_depth_rate" default="10.0" doc="simulated depth and point-cloud rate [Hz] (Acusense 10)"/>
   <arg name="omni_required" default="true" doc="false: the system keeps running when omni_node ends (the robot's watchdog takes it home)"/>
   <arg name="publish_commands" default="false" doc="true: publish /kuka/command and /sim_iiwa/command for the latency report"/>
+  <arg name="sim_world" default="$(find camera)/config/sim_world.yaml" doc="ground truth of the simulated world (a per-trial draw: camera.world_model); the camera renders it, the operator aims at its hole"/>
+  <arg name="operator_seed" default="0" doc="seed of the simulated operator's per-trial draw (experiments/config/operator.yaml)"/>
+  <!-- operator's station (issue 14): panel, session recording, the Sigma.7's auto-init -->
+  <arg name="panel" default="$(eval optenv('DISPLAY', '') != '')" doc="open the operator's panel (station_panel.py; default: when a display exists)"/>
+  <arg name="record" default="false" doc="true: record the session into output_dir as &lt;date&gt;_&lt;time&gt;_&lt;SHSC|SHNC|SCNH|NCNH&gt;_&lt;robot&gt;.bag from the start (the panel's Record button and /station/record toggle it)"/>
+  <arg name="record_camera_rate" default="1.0" doc="camera RGB rate in the bag [Hz], 0 &lt; rate &lt;= 15 (a 1600x1200 frame is 5.8 MB)"/>
+  <arg name="fd_auto_init" default="false" doc="device forcedimension: true runs drd.autoInit() on an uninitialised Sigma.7 (IT MOVES, announced first); false refuses it"/>
   <arg name="machine_role" default="both"
-       doc="both: everything on this machine; robot_pc: the robot side and the camera (omni_node runs on the haptic station); haptic_station: omni_node (and the simulated operator) only. Two machines: README"/>
+       doc="both: everything on this machine; robot_pc: the robot side and the camera (omni_node runs on the haptic station); haptic_station: omni_node, the panel, the recorder (and the simulated operator). Two machines: README"/>
   <arg name="_machine_role_valid" value="$(eval machine_role if machine_role in ('both', 'robot_pc', 'haptic_station') else _fail_machine_role_must_be_both_robot_pc_or_haptic_station)"/>
+
+  <!-- Local by default: without ROS_IP / ROS_HOSTNAME every node binds to loopback only
+       (README, two machines). -->
+  <env if="$(eval optenv('ROS_IP', '') + optenv('ROS_HOSTNAME', '') == '')" name="ROS_HOSTNAME" value="localhost"/>
 
   <include if="$(eval machine_role in ('both', 'robot_pc'))" file="$(find kuka)/launch/kuka.launch">
     <arg name="sim" value="$(arg sim)"/>
@@ -37,7 +50,7 @@
     <arg name="config" value="$(arg kuka_config)"/>
     <arg name="ws_center_source" value="topic"/>
     <arg name="follow_main_loop" value="true"/>
-    <arg name="calibration_position" value="$(eval 'config' if arg('camera_calibration') else '')"/>
+    <arg name="calibration_position" value="$(eval arg('markerless_calibration_position') if arg('camera_calibration') == 'markerless' else 'config' if arg('camera_calibration') else '')"/>
     <arg name="publish_commands" value="$(arg publish_commands)"/>
   </include>
 
@@ -49,6 +62,7 @@
     <arg name="calibrate_at_start" value="false"/>
     <arg name="rgb_rate" value="$(arg camera_rgb_rate)"/>
     <arg name="depth_rate" value="$(arg camera_depth_rate)"/>
+    <arg name="sim_world" value="$(arg sim_world)"/>
   </include>
 
   <include if="$(eval machine_role in ('both', 'haptic_station'))" file="$(find omni)/launch/omni_node.launch">
@@ -57,10 +71,25 @@
     <arg name="kuka_config" value="$(arg kuka_config)"/>
     <arg name="registration" value="topic"/>
     <arg name="required" value="$(arg omni_required)"/>
+    <arg name="fd_auto_init" value="$(arg fd_auto_init)"/>
   </include>
 
-  <node if="$(eval arg('operator') and machine_role in ('both', 'haptic_station'))" pkg="experiments" type="sim_operator.py" name="sim_operator" output="screen">
+  <node if="$(eval machine_role in ('both', 'haptic_station'))" pkg="omni" type="station_recorder.py" name="station_recorder" output="screen">
+    <param name="output_dir" value="$(arg output_dir)"/>
+    <param name="robot" value="$(arg robot)"/>
+    <param name="camera_calibration" value="$(arg camera_calibration)"/>
+    <param name="haptic_feedback" value="$(arg haptic_feedback)"/>
+    <param name="camera_rate" value="$(arg record_camera_rate)"/>
+    <param name="record_at_start" value="$(arg record)"/>
+  </node>
+  <node if="$(eval panel and machine_role in ('both', 'haptic_station'))" pkg="omni" type="station_panel.py" name="station_panel" output="screen">
+    <param name="camera_calibration" value="$(arg camera_calibration)"/>
+  </node>
+
+  <node if="$(eval operator and machine_role in ('both', 'haptic_station'))" pkg="experiments" type="sim_operator.py" name="sim_operator" output="screen">
     <param name="kuka_config" value="$(arg kuka_config)"/>
+    <param name="sim_world" value="$(arg sim_world)"/>
+    <param name="seed" value="$(arg operator_seed)"/>
   </node>
 
   <group if="$(arg rviz)">

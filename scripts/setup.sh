@@ -37,8 +37,13 @@ APT_PACKAGES=(
   liburdfdom-dev liburdfdom-tools libeigen3-dev ros-robot-state-publisher
   # visualisation (rviz under Xvfb for tests and screenshots)
   rviz xvfb imagemagick
+  # operator's station: the Qt panel, its live plots, the camera throttled for recording
+  python3-pyqt5 python3-pyqtgraph topic-tools
   # Python
   python3-numpy python3-yaml python3-pytest python3-hypothesis python3-venv python3-pip
+  # markerless registration: scipy's cKDTree for ICP (Open3D from PyPI would replace Debian's
+  # numpy 1.24 by 1.26 and bring some 60 packages: docs/camera.md)
+  python3-scipy
 )
 
 [[ -r /etc/debian_version ]] || fail "this script targets Debian 12 (bookworm); /etc/debian_version is missing"
@@ -86,7 +91,7 @@ else
   say "PyPI packages: up to date"
 fi
 "$VENV/bin/python" - <<'EOF' || fail "the venv cannot import what the workspace needs (see above)"
-import numpy, yaml, cv2, rospy, PyKDL, tf2_ros  # noqa: F401
+import numpy, yaml, cv2, rospy, PyKDL, tf2_ros, scipy.spatial  # noqa: F401
 assert int(numpy.__version__.split(".")[0]) < 2, f"numpy {numpy.__version__}: Debian's ROS needs < 2"
 assert hasattr(cv2.aruco, "ArucoDetector"), f"OpenCV {cv2.__version__} lacks cv2.aruco.ArucoDetector"
 EOF
@@ -101,4 +106,11 @@ if ((BUILD)); then
   catkin_make -DPYTHON_EXECUTABLE="$VENV/bin/python" -DCATKIN_ENABLE_TESTING=ON \
     >"$ROOT/build.log" 2>&1 || { tail -n 40 "$ROOT/build.log" >&2; fail "catkin_make (full log: build.log)"; }
   say "built: source devel/setup.bash (or scripts/env.sh) to use it"
+fi
+
+# --- Compiled fast paths (issue 13): fill numba's cache once, so no node compiles at start ---
+if ((BUILD)); then
+  "$ROOT/scripts/env.sh" python -c 'import kuka.fast_ik as k, omni.fast_render as r
+print("[setup]", k.warm_up()); print("[setup]", r.warm_up())' ||
+    say "numba kernels not compiled: the pure-Python fallbacks will run"
 fi

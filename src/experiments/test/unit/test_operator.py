@@ -1,82 +1,197 @@
-"""The simulated operator's plan: phases in order, the aiming error, depth, tremor bounds."""
+"""The simulated operator: its statistics match operator.yaml, its plan follows the task, its
+correction is visual only (no scene, no configuration), its intended path depends only on the
+seed and on what it sees."""
 
+import ast
 import importlib.util
+import inspect
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+import experiments.operator as operator_module
 from experiments.operator import PHASES, OperatorError, OperatorParams, SimulatedOperator
+from experiments.operator_params import OperatorConfig
 from kuka.mapping import HapticToToolMapping
 
 HOLE = np.array([0.655, -0.226, 0.0889])
 MAPPING = HapticToToolMapping([0.95, -0.31, 0.0], HOLE + [0, 0, 0.015], 0.8)
+CONFIG = OperatorConfig.load()
+QUIET = {"tremor_rms": 0.0, "drift_rms": 0.0, "visual_noise": 0.0, "leg_speed_sd_log": 0.0}
 
 
-def make(**kw):
-    return SimulatedOperator(HOLE, MAPPING.anchor, MAPPING.tool_rotation, OperatorParams(**kw))
+def make(seed=0, scale=1.0, **kw):
+    params = OperatorParams.nominal(CONFIG, seed=seed).replace(**kw)
+    return SimulatedOperator(HOLE, MAPPING.anchor, MAPPING.tool_rotation, params, scale)
 
 
-def test_phases_come_in_the_task_order_and_end_done():
-    op = make(tremor_amplitude=0.0)
+def run_open_loop(op, dt=0.002, lag=None):
+    """Targets over the whole task with the tool tip seen where it was asked to be, or
+    ``lag(t)`` (3,) metres off; returns times and targets (N, 3)."""
+    times = np.arange(0.0, op.duration + 0.5, dt)
+    seen, out = None, []
+    for t in times:
+        x = op.target(t, seen)
+        out.append(x)
+        seen = x if lag is None else x + lag(t)
+    return times, np.array(out)
+
+
+def test_the_operator_module_knows_no_scene_no_configuration_no_ros():
+    tree = ast.parse(Path(inspect.getsourcefile(operator_module)).read_text())
+    imported = {
+        (n.module if isinstance(n, ast.ImportFrom) else a.name).split(".")[0]
+        for n in ast.walk(tree)
+        if isinstance(n, ast.Import | ast.ImportFrom)
+        for a in n.names
+    }
+    assert imported <= {"bisect", "collections", "dataclasses", "numpy", "experiments"}
+    names = set(inspect.signature(SimulatedOperator).parameters)
+    assert names == {"hole_top", "start", "tool_rotation", "params", "hand_scale"}
+    op = SimulatedOperator(HOLE, MAPPING.anchor, MAPPING.tool_rotation)  # no scene, no config
+    assert np.all(np.isfinite(op.target(0.0)))
+
+
+def test_phases_come_in_the_task_order_with_one_clear_per_cycle_and_end_done():
+    op = make(clear_cycles=2)
     seen = []
     for t in np.arange(0.0, op.duration + 1.0, 0.01):
         name = op.phase(t)
         if not seen or seen[-1] != name:
             seen.append(name)
-    assert seen == list(PHASES)
+    assert seen == [*PHASES[:4], "CLEAR", "DRILL", "CLEAR", "DRILL", *PHASES[5:]]
 
 
-def test_deepest_point_is_depth_below_the_hole_off_axis_by_the_aiming_error():
-    op = make(tremor_amplitude=0.0, aim_error=0.002, depth=0.01)
-    times = np.arange(0.0, op.duration, 0.005)
-    points = np.array([op.target(t) for t in times])
-    deepest = points[np.argmin(points[:, 2])]
-    assert deepest[2] == pytest.approx(HOLE[2] - 0.01, abs=1e-9)
-    lateral = np.linalg.norm((deepest - HOLE)[:2])
-    assert lateral == pytest.approx(0.002, abs=1e-9)
+def test_the_plan_drills_to_depth_below_the_aimed_point_and_ends_beside_the_hole():
+    op = make(**QUIET)
+    _, x = run_open_loop(op)
+    deepest = x[np.argmin(x[:, 2])]
+    assert deepest[2] == pytest.approx(HOLE[2] - op.params.depth, abs=2e-5)
+    np.testing.assert_allclose(deepest[:2], op.aims[-1], atol=2e-4)
+    np.testing.assert_allclose(x[0], MAPPING.anchor, atol=1e-12)
+    assert x[-1][2] == pytest.approx(HOLE[2] + op.params.approach_height, abs=1e-4)
 
 
-def test_starts_at_home_and_ends_beside_the_hole():
-    op = make(tremor_amplitude=0.0)
-    np.testing.assert_allclose(op.target(0.0), MAPPING.anchor)
-    end = op.target(op.duration + 5.0)
-    assert end[2] == pytest.approx(HOLE[2] + 0.035)
+def test_aiming_and_reentry_errors_have_the_configured_sd_over_many_seeds():
+    bias, reentry = [], []
+    for seed in range(600):
+        op = SimulatedOperator(HOLE, MAPPING.anchor, MAPPING.tool_rotation, make(seed).params)
+        bias.append(op.aims[0] - HOLE[:2])
+        reentry += [a - op.aims[0] for a in op.aims[1:]]
+    p = OperatorParams.nominal(CONFIG)
+    assert np.std(bias, axis=0) == pytest.approx([p.aim_sd] * 2, rel=0.1)
+    assert np.abs(np.mean(bias, axis=0)).max() < 4 * p.aim_sd / np.sqrt(600)
+    assert np.std(reentry, axis=0) == pytest.approx([p.reentry_sd] * 2, rel=0.1)
 
 
-def test_tremor_stays_within_its_amplitude():
-    still, shaky = make(tremor_amplitude=0.0), make(tremor_amplitude=0.0003)
-    diffs = [np.abs(shaky.target(t) - still.target(t)).max() for t in np.linspace(0, 5, 500)]
-    assert 0.0002 < max(diffs) <= 0.0003
+def test_draws_follow_the_yaml_distributions():
+    rng = np.random.default_rng(7)
+    draws = [OperatorParams.draw(CONFIG, rng) for _ in range(3000)]
+    speed = np.array([d.speed for d in draws])
+    e = CONFIG.entries["speed"]
+    assert np.exp(np.mean(np.log(speed))) == pytest.approx(e["median"], rel=0.03)
+    assert np.std(np.log(speed)) == pytest.approx(e["sd_log"], rel=0.08)
+    f = np.array([d.tremor_frequency for d in draws])
+    assert f.min() >= 9.0 and f.max() <= 11.0 and np.mean(f) == pytest.approx(10.0, abs=0.05)
+    cycles = np.bincount([d.clear_cycles for d in draws])
+    assert cycles[0] == 0 and len(cycles) == 4 and cycles[1:].min() > 900  # 1..3, uniform
+    delay = np.array([d.visual_delay for d in draws])
+    e = CONFIG.entries["visual_delay"]
+    assert np.mean(delay) == pytest.approx(e["mean"], abs=0.003)
+    assert delay.min() >= e["low"] and delay.max() <= e["high"]
+    assert len({d.seed for d in draws}) == 3000
 
 
-@pytest.mark.parametrize(("key", "value"), [("speed", 0.0), ("depth", np.nan), ("aim_error", 1.0)])
+def test_tremor_has_the_configured_rms_and_its_power_in_8_to_12_hz():
+    op = make(seed=3, drift_rms=0.0)
+    x = op.tremor
+    rms = op.params.tremor_rms
+    assert np.sqrt(np.mean(x**2, axis=0)) == pytest.approx([rms] * 3, rel=0.02)
+    power = np.abs(np.fft.rfft(x, axis=0)) ** 2
+    f = np.fft.rfftfreq(len(x), 0.001)
+    band = (f >= 8.0) & (f <= 12.0)
+    assert power[band].sum() / power.sum() > 0.99
+    peak = f[np.argmax(power.sum(axis=1))]
+    assert abs(peak - op.params.tremor_frequency) <= op.params.tremor_bandwidth / 2
+
+
+def test_tremor_reaches_the_tool_scaled_by_the_mapping():
+    still = make(seed=5, tremor_rms=0.0, drift_rms=0.0, visual_noise=0.0)
+    shaky = make(seed=5, scale=0.8, drift_rms=0.0, visual_noise=0.0)
+    times = np.arange(0.0, 5.0, 0.001)
+    diff = np.array([shaky.target(t) - still.target(t) for t in times])
+    assert np.sqrt(np.mean(diff**2)) == pytest.approx(0.8 * shaky.params.tremor_rms, rel=0.1)
+
+
+def test_visual_correction_moves_and_waits_and_cancels_a_seen_offset():
+    """During the pause over the hole the robot's tool tip jumps 1 mm off where the hand asks:
+    nothing happens for the visual delay, then corrective moves of gain x the seen error, each
+    followed by a wait for its result, cancel it."""
+    op = make(**QUIET, dwell=6.0, deadband=0.0)
+    p = op.params
+    pause = next(leg for leg in op._legs if leg.phase == "APPROACH" and leg.a is leg.b)
+    t_step = pause.t0 + 2.0
+    offset = np.array([0.001, 0.0, 0.0])
+    times = np.arange(0.0, pause.t1, 0.001)
+    seen, corrections = None, []
+    for t in times:
+        x = op.target(t, seen)
+        corrections.append(op.correction.copy())
+        seen = x + offset * (t >= t_step)
+    c = np.array(corrections)[:, 0]
+    react = t_step + p.visual_delay
+    before = times < react
+    assert (
+        np.abs(c[before & (times > t_step - 0.5)] - c[np.searchsorted(times, t_step)]).max() < 2e-5
+    )
+    moved = np.flatnonzero(times >= react)[0] + np.flatnonzero(np.abs(c[times >= react]) > 5e-5)[0]
+    assert times[moved] < react + p.correction_time + p.visual_delay + p.wait + 2 / p.view_rate
+    first = c[min(moved + int(p.correction_time / 0.001), len(c) - 1)]
+    assert -first == pytest.approx(p.visual_gain * 1e-3, rel=0.2)  # a fraction, not all at once
+    assert c[-1] == pytest.approx(-1e-3, abs=5e-5)  # cancelled by the end of the pause
+
+
+def test_the_correction_never_exceeds_its_limit():
+    op = make(**QUIET, correction_limit=0.002)
+    _, x = run_open_loop(op, lag=lambda t: np.array([0.01, 0.0, 0.0]))  # 10 mm: too far
+    assert np.hypot(*op.correction) == pytest.approx(0.002)
+
+
+def test_same_seed_and_same_seen_tips_give_the_same_intended_path():
+    a, b = make(seed=11), make(seed=11)
+    rng = np.random.default_rng(0)
+    for t in np.arange(0.0, a.duration, 0.003):
+        seen = HOLE + rng.normal(0, 0.001, 3)
+        np.testing.assert_array_equal(a.target(t, seen), b.target(t, seen))
+    assert not np.array_equal(make(seed=12).aims[0], a.aims[0])
+
+
+def test_time_must_not_go_back():
+    op = make()
+    op.target(1.0)
+    with pytest.raises(OperatorError, match="earlier"):
+        op.target(0.5)
+
+
+@pytest.mark.parametrize(("key", "value"), [("speed", 0.0), ("depth", np.nan), ("aim_sd", 1.0)])
 def test_bad_parameters_name_themselves(key, value):
     with pytest.raises(OperatorError, match=key):
         make(**{key: value})
 
 
-def test_move_away_first_rises_along_the_hole_axis_through_the_guide():
-    op = make(tremor_amplitude=0.0)
-    for t in np.linspace(0.0, op.duration, 2000):
-        p = op.target(t)
-        if p[2] < HOLE[2] + 0.020 + 0.003 and op.phase(t) == "MOVE_AWAY":  # under the funnel
-            assert np.hypot(*(p - HOLE)[:2]) < 1e-9  # on the axis, in the guide's hole
+def test_a_config_entry_without_a_source_is_refused():
+    d = {k: dict(v) for k, v in CONFIG.entries.items()}
+    del d["tremor_rms"]["source"]
+    with pytest.raises(OperatorError, match="tremor_rms.*source"):
+        OperatorConfig.from_dict(d)
+    d = {k: dict(v) for k, v in CONFIG.entries.items()}
+    del d["feed"]
+    with pytest.raises(OperatorError, match="feed"):
+        OperatorConfig.from_dict(d)
 
 
-def test_the_operator_keeps_the_lateral_position_the_guide_gave_once_through_its_hole():
-    op = make(tremor_amplitude=0.0, aim_error=0.003)
-    t_drill = next(t for t in np.arange(0, op.duration, 0.01) if op.phase(t) == "DRILL")
-    given = HOLE + [0.0001, 0.0002, 0.019]  # the handle as the guide left it, below its bottom
-    op.target(t_drill - 0.5, given + [0, 0, 0.01])  # still above the guide's bottom face
-    assert op.held is None
-    op.target(t_drill, given)
-    later = op.target(t_drill + 1.0, given)
-    np.testing.assert_allclose(later[:2], given[:2], atol=1e-12)  # straight down from there
-    assert later[2] < op.target(t_drill)[2]
-    # back at the start point beside the hole at the end: the held offset has faded out
-    end = op.target(op.duration + 1.0)
-    assert np.hypot(*(end - HOLE)[:2]) == pytest.approx(op.params.side_offset)
+# --- the operator's hand on the haptic station (experiments.hand_in_loop) ---
 
 
 def omni_test_scene():
@@ -86,51 +201,55 @@ def omni_test_scene():
     spec = importlib.util.spec_from_file_location("omni_unit_scene", path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
-    return module.Scene
+    return module
 
 
-def drill_task(feedback):
-    """Operator + hand impedance + SimulatedSigma7 + HapticController with the full scene (burr
-    model) at 1 kHz, in-process. Returns the deepest tool tip (3,) in iiwa_link_0 [m]."""
-    Scene = omni_test_scene()
-
-    from omni.controller import HapticController
-    from omni.device import SIGMA7
-    from omni.sim_device import SimulatedSigma7
-    from omni.state_machine import MAIN_LOOP
-
-    world = Scene()
-    mapping = world.mapping
-    op = SimulatedOperator(
-        HOLE,
-        mapping.anchor,
-        mapping.tool_rotation,
-        OperatorParams(speed=0.04, drill_speed=0.01, dwell=0.1, aim_error=0.003),
-    )
-    device = SimulatedSigma7(dt=0.001)
-    device.open()
-    controller = HapticController(world.scene, SIGMA7, feedback=feedback)
-    controller.machine.state = MAIN_LOOP
-    world.scene.reset(device.get_position())
-    deepest = mapping.anchor
-    for i in range(int((op.duration + 0.5) * 1000)):
-        tip = mapping.haptic_to_robot(device.get_position())
-        device.set_hand_position(mapping.robot_to_haptic(op.target(i * 0.001, tip)))
-        f = controller.step(device.get_position(), device.get_linear_velocity(), [False])
-        device.set_force_and_torque(f)
-        if tip[2] < deepest[2]:
-            deepest = tip
-    assert op.phase(op.duration + 0.1) == "DONE"
-    return deepest, op
+FAST = {"speed": 0.03, "feed": 0.006, "dwell": 0.15, "leg_speed_sd_log": 0.0, "clear_cycles": 2}
+TRUE_OFFSET = np.array([0.0002, -0.0001, 0.0])  # the true hole vs the calibrated centre
 
 
-def test_with_feedback_the_guide_puts_the_burr_on_the_hole_axis_at_depth():
-    deepest, op = drill_task(feedback=True)
-    assert np.hypot(*(deepest - HOLE)[:2]) < 0.0005  # the burr model's 0.3 mm play + contact
-    assert deepest[2] == pytest.approx(HOLE[2] - op.params.depth, abs=5e-4)
+@pytest.fixture(scope="module")
+def hand_runs():
+    """One operator (seed 2, aiming SD 1 mm) drilling the true hole, with the guide at the
+    calibrated centre 0.22 mm away: feedback on, feedback off, and feedback off shown the
+    feedback-on run's tool tips."""
+    from experiments.hand_in_loop import run_hand
+
+    omni = omni_test_scene()
+    params = OperatorParams.nominal(CONFIG, seed=2).replace(aim_sd=0.001, **FAST)
+
+    def run(feedback, seen=None):
+        world = omni.Scene()
+        m = world.mapping
+        op = SimulatedOperator(omni.WS_CENTER + TRUE_OFFSET, m.anchor, m.tool_rotation, params, 0.8)
+        return op, run_hand(op, world.scene, m, feedback, seen_override=seen)
+
+    on = run(True)
+    return {"centre": omni.WS_CENTER, "on": on, "off": run(False), "shown": run(False, on[1].seen)}
 
 
-def test_without_feedback_the_aiming_error_stays_in_the_hole():
-    deepest, op = drill_task(feedback=False)
-    assert np.hypot(*(deepest - HOLE)[:2]) > 0.002  # about the 3 mm aiming error
-    assert deepest[2] == pytest.approx(HOLE[2] - op.params.depth, abs=5e-4)
+def test_with_feedback_the_guide_holds_the_burr_near_its_axis_whatever_the_aim(hand_runs):
+    op, r = hand_runs["on"]
+    centre = hand_runs["centre"]
+    assert min(np.hypot(*(a - centre[:2])) for a in op.aims) > 0.0005  # aims well off the axis
+    # the guide's 0.3 mm play plus what the hand's push deflects it (the rendered stiffness)
+    assert np.hypot(*(r.deepest - centre)[:2]) < 0.0008
+    assert np.ptp(r.below[:, :2], axis=0).max() < 0.0008  # re-entries land in the same hole
+    assert r.deepest[2] == pytest.approx(centre[2] + TRUE_OFFSET[2] - op.params.depth, abs=5e-4)
+
+
+def test_without_feedback_each_reentry_lands_where_the_person_aims(hand_runs):
+    op, r = hand_runs["off"]
+    np.testing.assert_allclose(r.deepest[:2], op.aims[-1], atol=3e-4)
+    spread = np.ptp(r.below[:, :2], axis=0).max()
+    reentries = np.ptp(np.array(op.aims), axis=0).max()
+    assert spread > 0.8 * reentries > 0.0005  # the hole is enlarged by the re-entries
+    assert np.linalg.norm(r.force, axis=1).max() < 2.0  # viscosity only
+
+
+def test_feedback_changes_the_forces_not_the_intended_path(hand_runs):
+    """Feedback off, shown the tool tips of the feedback-on run: the operator's intended path is
+    the feedback-on one to the last bit; the rendered forces are not."""
+    (_, on), (_, shown) = hand_runs["on"], hand_runs["shown"]
+    np.testing.assert_array_equal(shown.intended, on.intended)
+    assert np.abs(on.force - shown.force).max() > 0.5

@@ -65,3 +65,50 @@ def test_a_send_whose_arrival_was_missed_is_skipped():
     r.add_sent(np.ones(7), 0.5)
     r.add_arrived(np.ones(7), 0.502)
     np.testing.assert_allclose(r.latencies, [0.002], atol=1e-12)
+
+
+def test_haptic_overruns_per_minute_and_worst_period_are_reported():
+    r = TaskReport(np.zeros(3), 0.008, lambda p: True)
+    assert "per minute" not in r.text()
+    r.add_haptic(100.0, 998.0, 5, 0.0015)
+    r.add_haptic(110.0, 999.0, 6, 0.0042)
+    r.add_haptic(130.0, 997.0, 8, 0.0021)  # 3 more periods > 2 ms in 30 s
+    f = r.figures()
+    assert f["overruns_per_minute"] == pytest.approx(6.0)
+    assert f["worst_period"] == pytest.approx(0.0042)
+    assert "6.0 per minute, worst 4.2 ms" in r.text()
+    assert f["loop_rate"] == pytest.approx(998.0)
+
+
+def test_latency_line_says_what_it_measured():
+    r = TaskReport(np.zeros(3), 0.008, lambda p: True)
+    r.add_sent([0.1] * 7, 10.000)
+    r.add_arrived([0.1] * 7, 10.002)
+    assert "(1 commands, haptic stamp to arrival at the simulated server)" in r.text()
+
+
+def test_an_arrival_whose_send_was_missed_does_not_block_the_pairing():
+    """The arrivals' subscription connected first (or a send was dropped): the orphan
+    arrival goes once a later command is seen, and the following commands still pair."""
+    r = TaskReport(TRUTH, depth=0.008, inside=inside)
+    r.add_arrived(np.full(7, 0.3), 0.010)  # its send was never seen
+    r.add_arrived(np.full(7, 0.4), 0.020)
+    r.add_sent(np.full(7, 0.4), 0.018)
+    r.add_arrived(np.full(7, 0.5), 0.031)
+    r.add_sent(np.full(7, 0.5), 0.030)
+    np.testing.assert_allclose(r.latencies, [0.002, 0.001], atol=1e-12)
+    assert r.unmatched == 1
+    assert r.figures()["latency_p50"] == pytest.approx(0.0015)
+
+
+def test_setpoints_of_a_guarded_move_do_not_block_the_latency_pairing():
+    """kuka_test streams its home and calibration moves through the servo: those arrivals at
+    the simulated server have no /kuka/command; teleoperation's must still pair."""
+    r = TaskReport(TRUTH, depth=0.008, inside=inside)
+    for i in range(100):  # the home move: arrivals only
+        r.add_arrived(np.full(7, 0.001 * i), 10.0 + 0.001 * i)
+    for i in range(5):  # then teleoperation, each command 2 ms before its arrival
+        q = np.full(7, 1.0 + 0.01 * i)
+        r.add_sent(q, 12.0 + 0.1 * i)
+        r.add_arrived(q, 12.002 + 0.1 * i)
+    np.testing.assert_allclose(r.latencies, [0.002] * 5, atol=1e-9)

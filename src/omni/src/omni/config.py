@@ -22,8 +22,9 @@ class OmniConfig:
     device: str = "sim"
     haptic_feedback: bool = True
     loop_rate: float = 1000.0  # Hz
-    spin_time: float = 0.0003  # s busy-waited before each deadline
+    spin_time: float = 0.00005  # s busy-waited before each deadline
     realtime_priority: int = 10  # SCHED_FIFO priority of the haptic thread, 0: normal
+    others_priority: int = 5  # SCHED_FIFO of the node's other threads (GIL holders), 0: normal
     pose_decimation: int = 1  # /HapticDev/pose every N haptic steps
     force_decimation: int = 10  # /HapticDev/force every N haptic steps
     state_rate: float = 20.0  # Hz, /HapticDev/state
@@ -50,6 +51,8 @@ class OmniConfig:
     sim_friction: float = 1.0  # N s/m
     sim_hand_stiffness: float = 300.0  # N/m
     sim_hand_damping: float = 5.0  # N s/m
+    fd_auto_init: bool = False  # forcedimension: drd.autoInit() an uninitialised device (moves)
+    fd_auto_init_delay: float = 3.0  # s between announcing the auto-init motion and starting it
 
     @classmethod
     def from_dict(cls, params, package_dir=None):
@@ -68,9 +71,16 @@ class OmniConfig:
                 raise ConfigError(f"~{name} = {getattr(self, name)!r}: allowed {allowed}")
 
         need("device", self.device in DEVICES, " | ".join(DEVICES))
+        need("fd_auto_init_delay", 0.0 <= self.fd_auto_init_delay <= 30.0, "[0, 30] s")
         need("loop_rate", 100.0 <= self.loop_rate <= 5000.0, "[100, 5000] Hz")
         need("spin_time", 0.0 <= self.spin_time <= 0.002, "[0, 0.002] s")
         need("realtime_priority", 0 <= int(self.realtime_priority) <= 99, "an integer in [0, 99]")
+        others = int(self.others_priority)
+        need(
+            "others_priority",
+            others == 0 or 0 < others < int(self.realtime_priority),
+            f"0 or an integer in [1, realtime_priority - 1 = {int(self.realtime_priority) - 1}]",
+        )
         for name in ("pose_decimation", "force_decimation"):
             need(name, int(getattr(self, name)) >= 1, "an integer >= 1")
         for name in ("state_rate", "marker_rate"):
