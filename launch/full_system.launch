@@ -34,12 +34,15 @@
   <arg name="record" default="false" doc="true: record the session into output_dir as &lt;date&gt;_&lt;time&gt;_&lt;SHSC|SHNC|SCNH|NCNH&gt;_&lt;robot&gt;.bag from the start (the panel's Record button and /station/record toggle it)"/>
   <arg name="record_camera_rate" default="1.0" doc="camera RGB rate in the bag [Hz], 0 &lt; rate &lt;= 15 (a 1600x1200 frame is 5.8 MB)"/>
   <arg name="fd_auto_init" default="false" doc="device forcedimension: true runs drd.autoInit() on an uninitialised Sigma.7 (IT MOVES, announced first); false refuses it"/>
+  <arg name="machine_role" default="both"
+       doc="both: everything on this machine; robot_pc: the robot side and the camera (omni_node runs on the haptic station); haptic_station: omni_node, the panel, the recorder (and the simulated operator). Two machines: README"/>
+  <arg name="_machine_role_valid" value="$(eval machine_role if machine_role in ('both', 'robot_pc', 'haptic_station') else _fail_machine_role_must_be_both_robot_pc_or_haptic_station)"/>
 
   <!-- Local by default: without ROS_IP / ROS_HOSTNAME every node binds to loopback only
        (README, two machines). -->
   <env if="$(eval optenv('ROS_IP', '') + optenv('ROS_HOSTNAME', '') == '')" name="ROS_HOSTNAME" value="localhost"/>
 
-  <include file="$(find kuka)/launch/kuka.launch">
+  <include if="$(eval machine_role in ('both', 'robot_pc'))" file="$(find kuka)/launch/kuka.launch">
     <arg name="sim" value="$(arg sim)"/>
     <arg name="robot" value="$(arg robot)"/>
     <arg name="robot_ip" value="$(arg robot_ip)"/>
@@ -51,7 +54,7 @@
     <arg name="publish_commands" value="$(arg publish_commands)"/>
   </include>
 
-  <include file="$(find camera)/launch/camera.launch">
+  <include if="$(eval machine_role in ('both', 'robot_pc'))" file="$(find camera)/launch/camera.launch">
     <arg name="driver" value="$(arg camera_driver)"/>
     <arg name="camera_calibration" value="$(arg camera_calibration)"/>
     <arg name="output_csv" value="$(arg output_dir)/KukaTWS.csv"/>
@@ -62,7 +65,7 @@
     <arg name="sim_world" value="$(arg sim_world)"/>
   </include>
 
-  <include file="$(find omni)/launch/omni_node.launch">
+  <include if="$(eval machine_role in ('both', 'haptic_station'))" file="$(find omni)/launch/omni_node.launch">
     <arg name="device" value="$(arg device)"/>
     <arg name="haptic_feedback" value="$(arg haptic_feedback)"/>
     <arg name="kuka_config" value="$(arg kuka_config)"/>
@@ -71,7 +74,7 @@
     <arg name="fd_auto_init" value="$(arg fd_auto_init)"/>
   </include>
 
-  <node pkg="omni" type="station_recorder.py" name="station_recorder" output="screen">
+  <node if="$(eval machine_role in ('both', 'haptic_station'))" pkg="omni" type="station_recorder.py" name="station_recorder" output="screen">
     <param name="output_dir" value="$(arg output_dir)"/>
     <param name="robot" value="$(arg robot)"/>
     <param name="camera_calibration" value="$(arg camera_calibration)"/>
@@ -79,11 +82,11 @@
     <param name="camera_rate" value="$(arg record_camera_rate)"/>
     <param name="record_at_start" value="$(arg record)"/>
   </node>
-  <node if="$(arg panel)" pkg="omni" type="station_panel.py" name="station_panel" output="screen">
+  <node if="$(eval panel and machine_role in ('both', 'haptic_station'))" pkg="omni" type="station_panel.py" name="station_panel" output="screen">
     <param name="camera_calibration" value="$(arg camera_calibration)"/>
   </node>
 
-  <node if="$(arg operator)" pkg="experiments" type="sim_operator.py" name="sim_operator" output="screen">
+  <node if="$(eval operator and machine_role in ('both', 'haptic_station'))" pkg="experiments" type="sim_operator.py" name="sim_operator" output="screen">
     <param name="kuka_config" value="$(arg kuka_config)"/>
     <param name="sim_world" value="$(arg sim_world)"/>
     <param name="seed" value="$(arg operator_seed)"/>
