@@ -18,21 +18,20 @@ Params: ~kuka_config (kuka_params_rt.yaml: centre line, scaling), ~operator_conf
 """
 
 import sys
-from pathlib import Path
 
 import numpy as np
-import rospkg
 import rospy
 import tf2_ros
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Int32, String
 
-from camera.chain import CadConfig, ChainError
-from camera.markers import MarkerConfig, MarkerConfigError
-from camera.sim_world import SimWorld, SimWorldError
+from camera.chain import ChainError
+from camera.markers import MarkerConfigError
+from camera.sim_world import SimWorldError
 from experiments.operator import OperatorError, OperatorParams, SimulatedOperator
 from experiments.operator_params import CONFIG_FILE as OPERATOR_CONFIG
 from experiments.operator_params import OperatorConfig
+from experiments.world_model import hole_mouth
 from kuka.config import CONFIG_FILE, ConfigError, load_config
 from kuka.setup_ros import SetupError, setupROS
 from teleop_msgs.msg import HapticState
@@ -42,13 +41,11 @@ BUTTON_1 = 1
 
 def true_hole():
     """The simulated world's hole mouth (3,) in iiwa_link_0 [m]: what the person sees."""
-    config = Path(rospkg.RosPack().get_path("camera")) / "config"
-    world = SimWorld.load(
-        rospy.get_param("~sim_world", str(config / "sim_world.yaml")),
-        MarkerConfig.load(rospy.get_param("~markers_config", str(config / "markers.yaml"))),
+    return hole_mouth(
+        rospy.get_param("~sim_world", None),
+        rospy.get_param("~markers_config", None),
+        rospy.get_param("~cad_config", None),
     )
-    cad = CadConfig.load(rospy.get_param("~cad_config", str(config / "cad.yaml")))
-    return world.ws_center(cad.cut_to_ws_mm)[:3, 3]
 
 
 def read_params():

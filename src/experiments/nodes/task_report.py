@@ -18,16 +18,13 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import rospkg
 import rospy
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import String
 
-from camera.chain import CadConfig
-from camera.markers import MarkerConfig
-from camera.sim_world import SimWorld
 from experiments import raw_messages
 from experiments.task_report import TaskReport
+from experiments.world_model import hole_mouth
 from kuka.config import CONFIG_FILE, load_config
 from kuka.robot_model import load_robot_model
 from kuka.workspace import Workspace, WorkspaceError
@@ -38,13 +35,11 @@ WORKSPACE_TOLERANCE = 1e-4  # m: measured tool tips may sit this far outside (se
 
 def ground_truth():
     """The simulated world's hole mouth (3,) in iiwa_link_0 [m]."""
-    config = Path(rospkg.RosPack().get_path("camera")) / "config"
-    world = SimWorld.load(
-        rospy.get_param("~sim_world", str(config / "sim_world.yaml")),
-        MarkerConfig.load(rospy.get_param("~markers_config", str(config / "markers.yaml"))),
+    return hole_mouth(
+        rospy.get_param("~sim_world", None),
+        rospy.get_param("~markers_config", None),
+        rospy.get_param("~cad_config", None),
     )
-    cad = CadConfig.load(rospy.get_param("~cad_config", str(config / "cad.yaml")))
-    return world.ws_center(cad.cut_to_ws_mm)[:3, 3]
 
 
 class TaskReportNode:

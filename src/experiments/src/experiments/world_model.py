@@ -62,6 +62,18 @@ def camera_config_dir():
     return Path(rospkg.RosPack().get_path("camera")) / "config"
 
 
+def hole_mouth(sim_world=None, markers_config=None, cad_config=None):
+    """The simulated world's hole mouth (3,) in iiwa_link_0 [m]: what the person sees and the
+    report's ground truth. Each path defaults to the camera package's config file."""
+    config = camera_config_dir()
+    world = SimWorld.load(
+        sim_world or config / "sim_world.yaml",
+        MarkerConfig.load(markers_config or config / "markers.yaml"),
+    )
+    cad = CadConfig.load(cad_config or config / "cad.yaml")
+    return world.ws_center(cad.cut_to_ws_mm)[:3, 3]
+
+
 @dataclass(frozen=True)
 class WorldConfig:
     entries: dict
