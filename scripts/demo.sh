@@ -14,12 +14,12 @@ export ROS_HOME="$RUN"
 port=$(python -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 export ROS_MASTER_URI="http://127.0.0.1:$port"
 echo "demo: full_system.launch in simulation (master $ROS_MASTER_URI, logs in build/demo)"
-# The simulated camera renders each moving 1600x1200 frame in Python (~0.3 s of CPU): at 3 Hz
-# RGB / 1 Hz depth it leaves the two cores to the 1 kHz haptic loop and the robot.
+# The simulated camera runs at the thesis's rates (Table 5: 15 Hz RGB, 10 Hz depth; about 20 ms
+# of CPU per moving RGB frame, docs/camera.md).
 # roslaunch exits 0 even when a required node died: launch_watch.py judges its output.
 scripts/launch_watch.py --log "$RUN/roslaunch.log" -- roslaunch -p "$port" \
   launch/full_system.launch operator:=true publish_commands:=true \
-  camera_rgb_rate:=3 camera_depth_rate:=1 output_dir:="$RUN" "$@" &
+  output_dir:="$RUN" "$@" &
 launch=$!
 report=
 trap 'kill $report 2>/dev/null; kill -INT $launch 2>/dev/null; wait $launch 2>/dev/null' EXIT
