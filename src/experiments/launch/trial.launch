@@ -19,15 +19,17 @@
     <arg name="camera_calibration" value="$(arg camera_calibration)"/>
     <arg name="kuka_config" value="$(arg kuka_config)"/>
     <arg name="output_dir" value="$(arg out_dir)"/>
-    <!-- as make demo: the Python renderer at a low rate leaves the cores to the 1 kHz loops -->
-    <arg name="camera_rgb_rate" value="3"/>
-    <arg name="camera_depth_rate" value="1"/>
     <arg name="operator_seed" value="$(arg seed)"/>
     <arg name="sim_world" value="$(arg sim_world)"/>
   </include>
   <param name="kuka_test/publish_rate" value="$(arg joint_states_rate)"/>
 
-  <arg name="joint_states_topic" default="/joint_states" doc="the measured joints the removal carves from (sensor_msgs/JointState)"/>
+  <!-- The burr cuts where the robot is: the simulated robot's true joints at 500 Hz (kuka_test
+       measures them only every 10 servo steps, whose capsules would cut across the hand's
+       tremor), as the lockstep engine carves from its robot's state every 1 ms. -->
+  <arg name="joint_states_topic" default="/sim_iiwa/joint_states" doc="the joints the removal carves from (sensor_msgs/JointState): /sim_iiwa/joint_states (the simulated robot's true joints) or /joint_states (kuka_test's measured ones)"/>
+  <arg name="true_joints_rate" default="500.0" doc="rate of /sim_iiwa/joint_states [Hz], (0, 1000]"/>
+  <param name="sim_iiwa/state_rate" value="$(arg true_joints_rate)"/>
   <node pkg="experiments" type="material_removal.py" name="material_removal" output="screen" required="true">
     <param name="kuka_config" value="$(arg kuka_config)"/>
     <param name="joint_states_topic" value="$(arg joint_states_topic)"/>

@@ -10,7 +10,10 @@ application for every client), ~accept_timeout (60 s; 0 = wait for ever), ~servo
 (0.25 s between `startDirectServoJoints`' `done` and the active servo), ~publish_commands (false;
 true: every accepted servo `jp` is published on /sim_iiwa/command, sensor_msgs/JointState,
 header.stamp = its arrival wall time, position = the joints received [rad]: the end point of
-bench/bench_e2e_latency.py). Sets ~bound_port to the port
+bench/bench_e2e_latency.py), ~state_rate (0 = off; > 0: the simulated robot's true joints on
+/sim_iiwa/joint_states, sensor_msgs/JointState, at this rate [Hz, up to 1000]: the physics of
+the simulated world, e.g. the burr's cut in the drilling experiment; the real robot has no such
+topic, its measured joints are kuka_test's /joint_states). Sets ~bound_port to the port
 actually bound. A bad parameter or a port in use is logged and the node exits with status 1.
 When the simulated application ends or stops answering, the node says so once (and how to
 restart) and keeps running, as the robot controller does.
@@ -43,6 +46,7 @@ def load_params(get_param):
         "accept_timeout": get_param("~accept_timeout", 60.0),
         "servo_start_delay": get_param("~servo_start_delay", 0.25),
         "publish_commands": get_param("~publish_commands", False),
+        "state_rate": get_param("~state_rate", 0.0),
     }
     for key in ("publish_commands", "strict"):
         if not isinstance(params[key], bool):
@@ -60,11 +64,13 @@ def load_params(get_param):
         or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in q)
     ):
         raise SimIiwaParamError(f"~initial_joints = {q!r}: must be a list of 7 numbers [deg]")
-    for key in ("rate", "accept_timeout", "servo_start_delay"):
+    for key in ("rate", "accept_timeout", "servo_start_delay", "state_rate"):
         value = params[key]
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise SimIiwaParamError(f"~{key} = {value!r}: must be a number")
         params[key] = float(value)
+    if not 0.0 <= params["state_rate"] <= 1000.0:
+        raise SimIiwaParamError(f"~state_rate = {params['state_rate']}: allowed range [0, 1000] Hz")
     return params
 
 
@@ -93,8 +99,16 @@ class SimIiwaNode:
         self.server = make_server(self.params, rospy.get_param("~fault", {}) or None)
         if self.params["publish_commands"]:
             self.command_pub = rospy.Publisher("/sim_iiwa/command", JointState, queue_size=100)
-            self.names = [f"iiwa_joint_{i + 1}" for i in range(7)]
             self.server.on_servo_command = self.on_servo_command
+        self.names = [f"iiwa_joint_{i + 1}" for i in range(7)]
+        self.state_pub = None
+        if self.params["state_rate"] > 0:
+            self.state_pub = rospy.Publisher("/sim_iiwa/joint_states", JointState, queue_size=10)
+
+    def publish_state(self, _event=None):
+        msg = JointState(name=self.names, position=self.server.joints.tolist())
+        msg.header.stamp = rospy.Time.now()
+        self.state_pub.publish(msg)
 
     def on_servo_command(self, q, wall_time):
         msg = JointState(name=self.names, position=q.tolist())
@@ -107,6 +121,8 @@ class SimIiwaNode:
         host, port = self.params["host"], self.server.port
         rospy.loginfo("sim_iiwa: parameters %s; listening on %s:%d", self.params, host, port)
         rospy.on_shutdown(self.server.stop)
+        if self.state_pub is not None:
+            rospy.Timer(rospy.Duration(1.0 / self.params["state_rate"]), self.publish_state)
         reported, servo_reported = "waiting", ""
         while not rospy.is_shutdown():
             state = self.server.app_state

@@ -32,7 +32,14 @@ def test_defaults():
         "accept_timeout": 60.0,
         "servo_start_delay": 0.25,
         "publish_commands": False,
+        "state_rate": 0.0,  # no true-joint stream unless asked (the real robot has none)
     }
+
+
+@pytest.mark.parametrize("rate", [-1.0, 1500.0, "fast", True])
+def test_a_bad_state_rate_is_refused_by_name(rate):
+    with pytest.raises(node.SimIiwaParamError, match="state_rate"):
+        node.load_params(getter({"state_rate": rate}))
 
 
 def test_server_is_built_from_the_parameters():
