@@ -136,7 +136,15 @@ class KukaSimCalibration(unittest.TestCase):
         type(self).called = threading.Event()
         rospy.wait_for_service("/kuka/recalibrate", timeout=30.0)
         recalibrate = rospy.ServiceProxy("/kuka/recalibrate", Trigger)
+        # The first test's haptic samples may have taken the robot to REAL_TIME after the
+        # AT_HOME seen above; it is refused there (only STOPPED or AT_HOME), and the watchdog
+        # brings it home after time_out: ask again until then.
+        deadline = rospy.get_time() + 30.0
         response = recalibrate()
+        while not response.success and "REAL_TIME" in response.message:
+            self.assertLess(rospy.get_time(), deadline, response.message)
+            rospy.sleep(0.5)
+            response = recalibrate()
         self.assertTrue(response.success, response.message)
         self.assertFalse(recalibrate().success)  # one sequence at a time
         self.wait(self.called.is_set, "the second /camera/calibrate call")
