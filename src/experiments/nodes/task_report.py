@@ -75,6 +75,8 @@ class TaskReportNode:
         if msg.measured and self.phase not in ("WAITING", "PRESS_BUTTON"):
             p = msg.tool_pose.position
             self.report.add_tool([p.x, p.y, p.z], self.phase)
+            if msg.mode == KukaState.REAL_TIME and len(msg.commanded) == len(msg.measured):
+                self.report.add_tracking(msg.position_error, msg.commanded, msg.measured)
 
     @staticmethod
     def _unpack(msg, expected, unpack):

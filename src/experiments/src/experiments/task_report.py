@@ -30,6 +30,10 @@ class TaskReport:
     _overruns: list = field(default_factory=list, repr=False)
     worst_period: float = None
     latencies: list = field(default_factory=list)  # [s]
+    # tracking in REAL_TIME (issue 12: the KST servo law's lag): tool tip |target - measured|
+    # [m] and the largest joint's |commanded - measured| [rad], one pair per /kuka/state
+    tracking: list = field(default_factory=list)
+    joint_lags: list = field(default_factory=list)
     unmatched: int = 0  # arrivals whose send was never seen
     # bounded, so a stream that stops cannot grow them for ever
     _sent: deque = field(default_factory=lambda: deque(maxlen=5000), repr=False)  # (key, stamp)
@@ -54,6 +58,13 @@ class TaskReport:
             self._overruns[1] = (stamp, overruns)
         if self.worst_period is None or period_max > self.worst_period:
             self.worst_period = float(period_max)
+
+    def add_tracking(self, position_error, commanded, measured):
+        """A /kuka/state in REAL_TIME: the tool tip's |target - measured| [m] and the joints
+        commanded and measured (7,) [rad]."""
+        self.tracking.append(float(position_error))
+        lag = np.abs(np.asarray(commanded, float) - np.asarray(measured, float))
+        self.joint_lags.append(float(lag.max()))
 
     def add_target(self, rules_applied, error):
         self.targets += 1
@@ -120,7 +131,14 @@ class TaskReport:
             "latency_samples": len(self.latencies),
             "overruns_per_minute": None,
             "worst_period": self.worst_period,
+            "tracking_p50": None,
+            "tracking_p95": None,
+            "joint_lag_p95": None,
         }
+        if self.tracking:
+            f["tracking_p50"] = float(np.percentile(self.tracking, 50))
+            f["tracking_p95"] = float(np.percentile(self.tracking, 95))
+            f["joint_lag_p95"] = float(np.percentile(self.joint_lags, 95))
         if len(self._overruns) == 2 and self._overruns[1][0] > self._overruns[0][0]:
             (t0, n0), (t1, n1) = self._overruns
             f["overruns_per_minute"] = (n1 - n0) / ((t1 - t0) / 60.0)
@@ -156,6 +174,12 @@ class TaskReport:
                 f" ({f['latency_samples']} commands, haptic stamp to arrival at the simulated "
                 "server)"
             )
+        tracking = f"{mm(f['tracking_p50'])} / {mm(f['tracking_p95'])}"
+        if f["joint_lag_p95"] is not None:
+            tracking += (
+                f" (largest joint |commanded - measured| p95 {f['joint_lag_p95'] * 1e3:.2f} mrad,"
+                f" {len(self.tracking)} states in REAL_TIME)"
+            )
         return "\n".join(
             [
                 "== drilling task report",
@@ -168,5 +192,6 @@ class TaskReport:
                 f"targets constrained)",
                 f"haptic loop rate                                  : {rate}",
                 f"end-to-end latency p50 / p99                      : {latency}",
+                f"tool-tip tracking |target - measured| p50 / p95   : {tracking}",
             ]
         )

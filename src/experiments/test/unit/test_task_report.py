@@ -112,3 +112,14 @@ def test_setpoints_of_a_guarded_move_do_not_block_the_latency_pairing():
         r.add_sent(q, 12.0 + 0.1 * i)
         r.add_arrived(q, 12.002 + 0.1 * i)
     np.testing.assert_allclose(r.latencies, [0.002] * 5, atol=1e-9)
+
+
+def test_tracking_reports_the_tool_tip_error_and_the_joint_lag_in_real_time():
+    r = TaskReport(np.zeros(3), 0.008, lambda p: True)
+    assert "tracking" in r.text() and "not measured / not measured" in r.text().splitlines()[-1]
+    for error in (0.0002, 0.0004, 0.0006):
+        r.add_tracking(error, np.full(7, 0.1), np.full(7, 0.1) - [0, 0.003, 0, 0, 0, 0, 0])
+    f = r.figures()
+    assert f["tracking_p50"] == pytest.approx(0.0004)
+    assert f["joint_lag_p95"] == pytest.approx(0.003)
+    assert "0.400 mm / 0.580 mm (largest joint |commanded - measured| p95 3.00 mrad" in r.text()
