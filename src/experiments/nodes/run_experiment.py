@@ -23,6 +23,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from experiments.configurations import ConfigurationError, parse_configurations
 from experiments.lockstep import TrialStoppedError
+from experiments.operator_params import OperatorError
 from experiments.runner import Runner, RunnerError
 
 ENGINES = ("lockstep", "ros")
@@ -49,6 +50,12 @@ def parse_args(argv):
         help="run nothing: report and plot the trials already in DIR/trials.csv",
     )
     p.add_argument("--kuka-config", default=None, help="kuka_params_rt.yaml (default: kuka's)")
+    p.add_argument(
+        "--operator-config",
+        default=None,
+        help="lockstep engine: an operator.yaml to draw the simulated operators from "
+        "(default: experiments/config/operator.yaml), e.g. for a sensitivity sweep",
+    )
     # rosrun passes ROS remappings (name:=value); they are not ours
     return p.parse_args([a for a in argv if ":=" not in a])
 
@@ -58,7 +65,16 @@ def make_engine(args):
         from experiments.lockstep import LockstepEngine
         from kuka.config import CONFIG_FILE
 
-        return LockstepEngine(args.kuka_config or CONFIG_FILE)
+        if args.operator_config is None:
+            return LockstepEngine(args.kuka_config or CONFIG_FILE)
+        return LockstepEngine(
+            args.kuka_config or CONFIG_FILE, operator_config_file=args.operator_config
+        )
+    if args.operator_config is not None:
+        raise OperatorError(
+            f"--operator-config = {args.operator_config}: only the lockstep engine takes it "
+            "(the ros engine's sim_operator.py reads experiments/config/operator.yaml)"
+        )
     from experiments.ros_engine import RosEngine
 
     return RosEngine(args.kuka_config, record=args.record, out=args.out)
@@ -81,8 +97,10 @@ def main(argv=None):
             "target (qr_cut, mm)": (engine.world.target_in_block * 1e3).round(3).tolist(),
             "burr diameter [mm]": engine.kuka_config.tool_thickness * 1e3,
         }
+        if args.operator_config is not None:
+            parameters["operator config"] = engine.operator_config_file
         runner.run(engine.world.target_in_block[:2], parameters, not args.report_only)
-    except (ConfigurationError, RunnerError) as e:
+    except (ConfigurationError, RunnerError, OperatorError) as e:
         print(f"run_experiment: {e}", file=sys.stderr)
         return 1
     except TrialStoppedError as e:

@@ -22,6 +22,7 @@ import numpy as np
 
 from experiments.calibration_sim import SimWorldModel, draw_trial_world
 from experiments.operator import PHASES, OperatorParams, SimulatedOperator
+from experiments.operator_params import CONFIG_FILE as OPERATOR_CONFIG_FILE
 from experiments.operator_params import OperatorConfig
 from experiments.removal import ToolPathRemoval
 from experiments.servo import LockstepIiwa
@@ -59,30 +60,43 @@ class Trajectory:
         return {k: np.asarray(v) for k, v in vars(self).items()}
 
 
-def operator_params(seed, overrides=None):
-    """The trial's operator: experiments/config/operator.yaml drawn with the trial's seed, as
-    sim_operator.py draws it (``overrides``: {field: value}, e.g. a faster task for tests)."""
-    params = OperatorParams.draw(OperatorConfig.load(), np.random.default_rng(seed))
+def operator_params(seed, overrides=None, config=None):
+    """The trial's operator: ``config`` (an OperatorConfig; default experiments/config/
+    operator.yaml) drawn with the trial's seed, as sim_operator.py draws it (``overrides``:
+    {field: value}, e.g. a faster task for tests)."""
+    config = config if config is not None else OperatorConfig.load()
+    params = OperatorParams.draw(config, np.random.default_rng(seed))
     return params.replace(**overrides) if overrides else params
 
 
-def make_operator(hole_top, start, tool_rotation, seed, overrides=None, hand_scale=1.0):
+def make_operator(
+    hole_top, start, tool_rotation, seed, overrides=None, hand_scale=1.0, config=None
+):
     """The simulated operator of a trial (see operator_params)."""
-    return SimulatedOperator(
-        hole_top, start, tool_rotation, operator_params(seed, overrides), hand_scale=hand_scale
-    )
+    params = operator_params(seed, overrides, config)
+    return SimulatedOperator(hole_top, start, tool_rotation, params, hand_scale=hand_scale)
 
 
 class LockstepEngine:
-    """Runs trials; ``kuka_config_file`` kuka_params_rt.yaml; ``world``: SimWorldModel."""
+    """Runs trials; ``kuka_config_file`` kuka_params_rt.yaml; ``world``: SimWorldModel;
+    ``operator_config_file``: an operator.yaml to draw the operators from (default: the
+    package's; loaded and validated here, so a bad file fails before any trial runs)."""
 
     name = "lockstep"
 
     def __init__(
-        self, kuka_config_file=CONFIG_FILE, world=None, operator_overrides=None, draw_worlds=True
+        self,
+        kuka_config_file=CONFIG_FILE,
+        world=None,
+        operator_overrides=None,
+        draw_worlds=True,
+        operator_config_file=OPERATOR_CONFIG_FILE,
     ):
         self.draw_worlds = bool(draw_worlds)  # a world with modelled errors per trial
         self.operator_overrides = dict(operator_overrides or {})
+        self.operator_config_file = str(operator_config_file)
+        self.operator_config = OperatorConfig.load(self.operator_config_file)
+        OperatorParams.nominal(self.operator_config)  # a central value out of range fails here
         self.kuka_config_file = str(kuka_config_file)
         self.kuka_config = load_config(self.kuka_config_file)
         self.world = world or SimWorldModel()
@@ -138,6 +152,7 @@ class LockstepEngine:
             seed,
             self.operator_overrides,
             mapping.scaling_factor,
+            self.operator_config,
         )
         removal = ToolPathRemoval(
             teleop.kinematics, world.T_block, 0.5 * cfg.tool_thickness, world.target_in_block[:2]
