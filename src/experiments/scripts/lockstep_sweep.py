@@ -145,7 +145,8 @@ def plot(summary, png):
             pts = sorted((v, s) for (k, v, h), s in summary.items() if k == key and h == haptics)
             if not pts:
                 continue
-            x = [v * 1e3 for v, _ in pts]
+            shift = 0.015 * (max(LEVELS[key]) - min(LEVELS[key])) * (1 if haptics else -1)
+            x = [(v + shift) * 1e3 for v, _ in pts]  # side by side: the SD bars stay apart
             for i, (mean, sd) in enumerate(((1, 2), (3, 4))):
                 axes[i][j].errorbar(
                     x,
@@ -161,7 +162,10 @@ def plot(summary, png):
     axes[0][0].set_ylabel("global position error [mm]")
     axes[1][0].set_ylabel("diameter error [mm]")
     axes[0][0].legend()
-    fig.suptitle("Sensitivity, lockstep engine (mean, SD bars)")
+    n = sorted({s[0] for s in summary.values()})
+    fig.suptitle(
+        f"Sensitivity, lockstep engine (mean, SD bars; n = {'/'.join(map(str, n))} per point)"
+    )
     fig.tight_layout()
     fig.savefig(png, dpi=110)
 

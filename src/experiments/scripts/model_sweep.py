@@ -3,7 +3,9 @@
 
   python src/experiments/scripts/model_sweep.py --out DIR [--trials 4] [--sweep-trials 3]
 
-A minimal in-process experiment (docs/experiment.md): per trial a world drawn from
+Superseded by the lockstep engine (run_experiment.py, and lockstep_sweep.py for the sensitivity
+in docs/experiment.md); kept as a quick in-process check of the models without the robot or the
+material. A minimal in-process experiment: per trial a world drawn from
 experiments/config/world.yaml and an operator drawn from operator.yaml (same seeds in every
 configuration: a paired comparison); the calibration is CAD's chain or the camera's (the world's
 true relative pose with its detection bias at the calibration pose, no rendering); the haptic
