@@ -137,11 +137,11 @@ class KukaSimCalibration(unittest.TestCase):
         rospy.wait_for_service("/kuka/recalibrate", timeout=30.0)
         recalibrate = rospy.ServiceProxy("/kuka/recalibrate", Trigger)
         # The first test's haptic samples may have taken the robot to REAL_TIME after the
-        # AT_HOME seen above; it is refused there (only STOPPED or AT_HOME), and the watchdog
-        # brings it home after time_out: ask again until then.
+        # AT_HOME seen above; it is refused there and while the watchdog homes it after
+        # time_out (REAL_TIME, HOMING: only STOPPED or AT_HOME allow it): ask again until then.
         deadline = rospy.get_time() + 30.0
         response = recalibrate()
-        while not response.success and "REAL_TIME" in response.message:
+        while not response.success and any(m in response.message for m in ("REAL_TIME", "HOMING")):
             self.assertLess(rospy.get_time(), deadline, response.message)
             rospy.sleep(0.5)
             response = recalibrate()
