@@ -105,15 +105,7 @@ class LockstepEngine:
         """(TrialRow, HeightFieldBlock, Trajectory) of one trial. ``progress(phase, t, total)``
         is called every simulated second."""
         wall = time.perf_counter()
-        row = TrialRow(
-            configuration.name,
-            trial,
-            seed,
-            self.name,
-            configuration.haptic_feedback,
-            configuration.camera_calibration,
-            "ok",
-        )
+        row = TrialRow.start(configuration, trial, seed, self.name)
         rng = np.random.default_rng(seed)
         cfg = self.kuka_config
         world = SimWorldModel(world=draw_trial_world(seed)) if self.draw_worlds else self.world

@@ -110,15 +110,7 @@ class RosEngine:
             finally:
                 for proc in (launch, master):
                     self._stop(proc)
-        row = TrialRow(
-            configuration.name,
-            trial,
-            seed,
-            self.name,
-            configuration.haptic_feedback,
-            configuration.camera_calibration,
-            "ok",
-        )
+        row = TrialRow.start(configuration, trial, seed, self.name)
         with open(directory / "result.yaml", encoding="utf-8") as f:
             result = yaml.safe_load(f)
         row.duration_s = result["duration_s"]

@@ -69,6 +69,20 @@ class TrialRow:
                 out[k] = v
         return cls(**out)
 
+    @classmethod
+    def start(cls, configuration, trial, seed, engine):
+        """The row of a trial about to run: its configuration (experiments.configurations
+        Configuration), index, seed and engine name; status "ok" until something fails."""
+        return cls(
+            configuration.name,
+            trial,
+            seed,
+            engine,
+            configuration.haptic_feedback,
+            configuration.camera_calibration,
+            "ok",
+        )
+
 
 def evaluate(row, block, target_xy, target_depth):
     """Fill ``row`` (TrialRow) from the drilled ``block`` (HeightFieldBlock, qr_cut); returns

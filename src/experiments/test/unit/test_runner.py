@@ -40,15 +40,7 @@ class FakeEngine:
             if progress and k % 100 == 0:
                 progress("DRILL", k * 0.01, 4.0)
         block.flush()
-        row = TrialRow(
-            configuration.name,
-            trial,
-            seed,
-            self.name,
-            configuration.haptic_feedback,
-            configuration.camera_calibration,
-            "ok",
-        )
+        row = TrialRow.start(configuration, trial, seed, self.name)
         evaluate(row, block, TARGET, 0.008)
         return row, block, traj
 
