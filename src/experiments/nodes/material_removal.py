@@ -125,14 +125,7 @@ class MaterialRemovalNode:
             block = self.removal.block
             block.flush()
         out = Path(self.p["out_dir"])
-        np.savez_compressed(
-            out / "surface.npz",
-            H=block.H.astype(np.float32),
-            x0=block.x0,
-            y0=block.y0,
-            cell=block.cell,
-            r=block.r,
-        )
+        block.save(out / "surface.npz")
         phase = [PHASES.index(x) if x in PHASES else -1 for x in self.phases]
         np.savez_compressed(
             out / "trajectory.npz",

@@ -61,14 +61,7 @@ def main(argv=None):
     if args.out:
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
-        np.savez_compressed(
-            out / "surface.npz",
-            H=block.H.astype(np.float32),
-            x0=block.x0,
-            y0=block.y0,
-            cell=block.cell,
-            r=block.r,
-        )
+        block.save(out / "surface.npz")
         write_stl(out / "hole.stl", block)
         hole_images(out / "hole.png", block, scan, target[:2], "replayed trial")
     return 0

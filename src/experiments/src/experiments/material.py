@@ -165,6 +165,13 @@ class HeightFieldBlock:
             self.carve(self._anchor, end, start_sphere=False)  # the anchor: the last end
             self._anchor, self._pending = end, []
 
+    def save(self, path):
+        """Write the drilled surface as an .npz (H float32 [m], x0, y0, cell, r [m]): the
+        trial's surface.npz, read back by experiments.runner.load_surface."""
+        np.savez_compressed(
+            path, H=self.H.astype(np.float32), x0=self.x0, y0=self.y0, cell=self.cell, r=self.r
+        )
+
     def removed_volume(self):
         """Volume removed below the top face [m^3] (midpoint rule over the cells)."""
         self.flush()

@@ -103,14 +103,7 @@ class Runner:
 
     def _save(self, directory, row, block, traj, target_xy):
         directory.mkdir(parents=True, exist_ok=True)
-        np.savez_compressed(
-            directory / "surface.npz",
-            H=block.H.astype(np.float32),
-            x0=block.x0,
-            y0=block.y0,
-            cell=block.cell,
-            r=block.r,
-        )
+        block.save(directory / "surface.npz")
         np.savez_compressed(directory / "trajectory.npz", **traj.arrays())
         write_stl(directory / "hole.stl", block, step=self.stl_step)
         try:

@@ -182,3 +182,14 @@ def test_tool_path_removal_carves_from_the_joints_in_the_block_frame():
     assert s.centre == pytest.approx([0.001, 0.0, -0.005], abs=2e-5)  # qr_cut, tip = lowest
     assert s.diameter_fit == pytest.approx(2 * R, abs=2e-5)
     assert np.asarray(removal.tips)[:, 2].min() == pytest.approx(-0.005, abs=1e-5)
+
+
+def test_a_saved_surface_reads_back_as_the_runner_loads_it(tmp_path):
+    from experiments.runner import load_surface
+
+    block = HeightFieldBlock(0.0025, cell=1e-4, half_size=0.003)
+    block.carve(np.array([0.0, 0.0, 0.001]), np.array([0.0, 0.0, -0.004]))
+    block.save(tmp_path / "surface.npz")
+    H, x0, y0, cell = load_surface(tmp_path)
+    np.testing.assert_allclose(H, block.H, atol=1e-7)  # stored as float32
+    assert (x0, y0, cell) == (block.x0, block.y0, block.cell)
