@@ -31,11 +31,10 @@ from sensor_msgs.msg import CameraInfo, Image
 from camera import conversions
 from camera.block_solid import BlockModel, BlockModelError
 from camera.calibration import residual_file, residual_summary
-from camera.chain import CadConfig, ChainError, compute_chain, m_to_mm, mm_to_m
+from camera.chain import CadConfig, ChainError, block_chain, compute_chain, m_to_mm, mm_to_m
 from camera.csv_files import CsvFormatError, read_matrix, read_points, write_matrix
 from camera.registration import MarkerlessRegistration, RegistrationConfig, RegistrationError, View
 from camera.sim_render import depth_to_points
-from camera.transforms import make_transform
 from teleop_msgs.srv import Calibrate, CalibrateResponse
 
 FRAMES = ("qr_divot", "qr_divot_corrected", "qr_cut", "ws_center")
@@ -220,12 +219,12 @@ class Computation:
 
     def publish_block(self, T_kuka_block):
         """Markerless: T_KUKA^block (4, 4, m, the block frame qr_cut) -> T_KUKA^WS."""
-        T_block = m_to_mm(T_kuka_block)
-        T_cut_ws = make_transform(t=self.cad.cut_to_ws_mm)
-        T = self._send(T_block @ T_cut_ws, (T_block, T_cut_ws), FRAMES[2:], rospy.Time.now())
+        chain = block_chain(m_to_mm(T_kuka_block), self.cad)
+        links = (chain.T_kuka_block, chain.T_cut_ws)
+        T = self._send(chain.T_kuka_ws, links, FRAMES[2:], rospy.Time.now())
         rospy.loginfo(
             f"computation (markerless mode): T_KUKA^block t = "
-            f"{np.round(T_block[:3, 3], 3).tolist()} mm, ws_center = "
+            f"{np.round(chain.T_kuka_block[:3, 3], 3).tolist()} mm, ws_center = "
             f"{np.round(T[:3, 3], 5).tolist()} m in {self.p['world_frame']}, "
             f"wrote {self.p['output_csv']}"
         )

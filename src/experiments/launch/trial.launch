@@ -3,7 +3,7 @@
        simulated platform (full_system.launch) with the simulated operator, plus the live material
        removal. run_experiment.py -engine ros launches this once per trial on a free master port. -->
   <arg name="haptic_feedback" doc="true | false: prism and guide forces (viscosity stays on)"/>
-  <arg name="camera_calibration" doc="true: camera mode; false: CAD mode"/>
+  <arg name="camera_calibration" doc="true: camera mode; false: CAD mode; markerless: the block model registered to the depth images (SHML)"/>
   <arg name="seed" doc="the trial's seed (the simulated operator's draws)"/>
   <arg name="out_dir" doc="the trial's directory: KukaTWS.csv, surface.npz, trajectory.npz, result.yaml"/>
   <arg name="kuka_config" default="$(find kuka)/config/kuka_params_rt.yaml" doc="kuka_params_rt.yaml"/>

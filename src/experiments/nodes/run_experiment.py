@@ -5,6 +5,11 @@ configuration, then trials.csv, report.md (Tables 7 and 8) and the figures in --
   rosrun experiments run_experiment.py --configs NCNH,SCNH,SHNC,SHSC --trials 4 --seed 1 \\
       --out DIR [--engine lockstep|ros] [--record] [--stl-step 2]
 
+Configurations: the thesis's four (the default) and SHML (haptics on, markerless calibration:
+the block model registered to the flange camera's depth images, camera_calibration:=markerless).
+A trial whose markerless registration is refused is a result ("calibration refused: ..." in
+trials.csv), not a failure of the run.
+
 --engine lockstep (default) runs the system's libraries in one process in simulated time
 (deterministic for a seed); --engine ros launches full_system.launch per trial (see
 experiments.ros_engine). An interrupted run resumes: run the same command again. Exit status:
@@ -21,8 +26,9 @@ import sys
 # 20). Set before numpy is imported; the ROS engine's launched nodes inherit it.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from experiments.configurations import ConfigurationError, parse_configurations
+from experiments.configurations import DEFAULT_CONFIGS, ConfigurationError, parse_configurations
 from experiments.lockstep import TrialStoppedError
+from experiments.markerless_sim import LaunchDefaultError
 from experiments.operator_params import OperatorError
 from experiments.runner import Runner, RunnerError
 
@@ -33,8 +39,9 @@ def parse_args(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument(
         "--configs",
-        default="NCNH,SCNH,SHNC,SHSC",
-        help="comma-separated: NCNH, SCNH, SHNC (thesis NCSH), SHSC (thesis SCSH)",
+        default=DEFAULT_CONFIGS,
+        help="comma-separated: NCNH, SCNH, SHNC (thesis NCSH), SHSC (thesis SCSH) (default: "
+        "the thesis's four), SHML (haptics, markerless calibration; alias MLSH)",
     )
     p.add_argument("--trials", type=int, default=4, help="trials per configuration (thesis: 4)")
     p.add_argument("--seed", type=int, default=1, help="run seed; trial k uses seed*1000+k")
@@ -100,7 +107,7 @@ def main(argv=None):
         if args.operator_config is not None:
             parameters["operator config"] = engine.operator_config_file
         runner.run(engine.world.target_in_block[:2], parameters, not args.report_only)
-    except (ConfigurationError, RunnerError, OperatorError) as e:
+    except (ConfigurationError, RunnerError, OperatorError, LaunchDefaultError) as e:
         print(f"run_experiment: {e}", file=sys.stderr)
         return 1
     except TrialStoppedError as e:

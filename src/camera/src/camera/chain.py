@@ -96,6 +96,24 @@ def compute_chain(T_kuka_divot, cad, T_divot_cut=None):
     )
 
 
+@dataclass(frozen=True)
+class BlockChain:
+    """Markerless mode's chain (mm): the registered block (qr_cut) and CAD's T_CUT^WS."""
+
+    T_kuka_block: np.ndarray
+    T_cut_ws: np.ndarray
+
+    @property
+    def T_kuka_ws(self):
+        return self.T_kuka_block @ self.T_cut_ws
+
+
+def block_chain(T_kuka_block, cad):
+    """Markerless mode (no markers): T_KUKA^WS = T_KUKA^block T_CUT^WS, T_KUKA^block (4, 4, mm)
+    from the registration of the block model (camera.registration)."""
+    return BlockChain(np.asarray(T_kuka_block, dtype=float), make_transform(t=cad.cut_to_ws_mm))
+
+
 def mm_to_m(T):
     """Copy of a transform (4, 4) with its translation converted from mm to m."""
     T = np.array(T, dtype=float)

@@ -1,4 +1,4 @@
-"""The calibration step of a trial in one process: T_KUKA^WS by CAD or by the camera.
+"""The calibration step of a trial in one process: T_KUKA^WS by CAD, the markers or markerless.
 
 The same libraries the running system uses (thesis 6.3, Appendix A/D.2): CAD mode is
 camera.chain.compute_chain with CAD's T_DIVOT^CUT; camera mode renders the simulated world
@@ -6,8 +6,9 @@ camera.chain.compute_chain with CAD's T_DIVOT^CUT; camera mode renders the simul
 calibration_pose: the robot's joints there through the kinematics and the camera mount), with
 the camera node's pixel noise and blur, detects both markers in ``frames`` images
 (camera.aruco.MarkerDetector) and averages their relative pose (camera.relative_pose), as
-RGB_reader.py does; computation.py's chain then gives T_KUKA^WS. Frames: iiwa_link_0, metres
-(the chain's files are in mm).
+RGB_reader.py does; computation.py's chain then gives T_KUKA^WS; markerless mode registers
+the block model to simulated depth views (experiments.markerless_sim). Frames: iiwa_link_0,
+metres (the chain's files are in mm).
 """
 
 from dataclasses import dataclass
@@ -23,6 +24,8 @@ from camera.markers import MarkerConfig
 from camera.relative_pose import RelativePoseAverager
 from camera.sim_render import ACUSENSE_RGB, add_noise, render_rgb
 from camera.sim_world import SimWorld
+from experiments.configurations import CALIBRATIONS, ConfigurationError
+from experiments.markerless_sim import MarkerlessCamera
 from kuka.calibration_pose import (
     calibration_joints,
     camera_pose,
@@ -56,8 +59,9 @@ class WorldFiles:
 @dataclass(frozen=True)
 class Calibration:
     T_kuka_ws: np.ndarray  # (4, 4) m, the calibrated workspace centre
-    T_divot_cut: np.ndarray  # (4, 4) m, CAD's or the measured one
-    mode: str  # "camera" | "CAD"
+    T_divot_cut: np.ndarray  # (4, 4) m, CAD's or the measured one (markerless: None)
+    mode: str  # "cad" | "camera" | "markerless"
+    registration: object = None  # markerless: camera.registration.Registration
 
 
 def draw_trial_world(seed, directory=None):
@@ -74,10 +78,13 @@ def draw_trial_world(seed, directory=None):
 
 class SimWorldModel:
     """The simulated world of a trial and its calibration; ``world``: a sim-world mapping (a
-    trial's draw), or None for the file ``files.sim_world``."""
+    trial's draw), or None for the file ``files.sim_world``; ``markerless_files``:
+    experiments.markerless_sim.MarkerlessFiles (None: the shipped ones)."""
 
-    def __init__(self, files=None, world=None):
+    def __init__(self, files=None, world=None, markerless_files=None):
         self.files = files or WorldFiles.default()
+        self.markerless_files = markerless_files  # None: MarkerlessFiles.default()
+        self._markerless = None  # the markerless camera, built when first needed
         self.markers = MarkerConfig.load(self.files.markers)
         if world is None:
             self.world = SimWorld.load(self.files.sim_world, self.markers)
@@ -101,12 +108,23 @@ class SimWorldModel:
         """(3,) m: the target hole's mouth in qr_cut (CAD's T_CUT^WS)."""
         return self.cad.cut_to_ws_mm / 1000.0
 
-    def calibrate(self, camera, teleop=None, frames=10, rng=None):
-        """Calibration in camera mode (teleop: the provisional kuka.setup_ros.Teleop, for the
-        calibration pose) or CAD mode. Raises the camera and kuka libraries' errors."""
-        if not camera:
+    def calibrate(self, mode, teleop=None, frames=10, rng=None):
+        """Calibration in ``mode`` (experiments.configurations.CALIBRATIONS): "cad", "camera"
+        (``frames`` RGB images) or "markerless" (the depth frames of camera.launch); teleop:
+        the provisional kuka.setup_ros.Teleop, for the calibration pose. Raises the camera and
+        kuka libraries' errors (markerless: RegistrationError when the registration is
+        refused)."""
+        if mode not in CALIBRATIONS:
+            raise ConfigurationError(f"calibration = {mode!r}: one of {', '.join(CALIBRATIONS)}")
+        rng = rng or np.random.default_rng(0)
+        if mode == "cad":
             chain = compute_chain(self.T_kuka_divot_mm, self.cad)
-            return Calibration(mm_to_m(chain.T_kuka_ws), mm_to_m(chain.T_divot_cut), "CAD")
+            return Calibration(mm_to_m(chain.T_kuka_ws), mm_to_m(chain.T_divot_cut), "cad")
+        if mode == "markerless":
+            if self._markerless is None:
+                self._markerless = MarkerlessCamera(self.cad, self.markerless_files)
+            T_kuka_ws, reg = self._markerless.calibrate(self.world, teleop, rng)
+            return Calibration(T_kuka_ws, None, "markerless", reg)
         q = calibration_joints(teleop, load_calibration_position())
         T_cam = camera_pose(teleop, q, load_camera_in_flange())  # the nominal mount (tf)
         if self.world.T_mount_error is not None:  # the true camera, as camera_node renders it
@@ -114,7 +132,6 @@ class SimWorldModel:
         clean = render_rgb(self.world.scene, T_cam, ACUSENSE_RGB, blur_sigma=BLUR_SIGMA)
         detector = MarkerDetector(self.markers, ACUSENSE_RGB.K)
         averager = RelativePoseAverager(self.markers.divot_id, self.markers.work_id, frames)
-        rng = rng or np.random.default_rng(0)
         seen = {}
         for _ in range(5 * frames):
             result = detector.detect(add_noise(clean, NOISE_STD, rng))

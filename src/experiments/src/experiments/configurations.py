@@ -1,9 +1,14 @@
-"""The four configurations of thesis 7.1 and the thesis's published results (Tables 7, 8).
+"""The configurations of thesis 7.1 (and a fifth, markerless) and the thesis's published results.
 
 Only two switches differ between them, the system's real ones: haptic feedback (prism and
-guide forces; viscosity stays on in all four, as in the thesis) and the calibration (camera:
-T_DIVOT^CUT measured by the markers; CAD: 65 mm along x). The thesis's tables call SHNC "NCSH"
-and SHSC "SCSH"; both spellings are accepted.
+guide forces; viscosity stays on in all, as in the thesis) and the calibration mode
+(``calibration``): "cad" (T_DIVOT^CUT = 65 mm along x), "camera" (T_DIVOT^CUT measured by the
+markers) or "markerless" (the block's CAD model registered to the flange camera's depth images,
+no markers: the thesis's next step, 8.2). The thesis's four names say the two switches:
+"S"/"N" (with / without) haptics ("H") and the camera calibration ("C"); its tables call SHNC
+"NCSH" and SHSC "SCSH", and both spellings are accepted. The fifth, SHML (with haptics,
+markerless; alias MLSH in the tables' order), has no thesis numbers. The default run is the
+thesis's four (THESIS_ORDER).
 """
 
 from dataclasses import dataclass
@@ -13,22 +18,37 @@ class ConfigurationError(ValueError):
     """An unknown configuration name."""
 
 
+#: the calibration modes: CAD's values, the markers, the depth images (camera.registration)
+CALIBRATIONS = ("cad", "camera", "markerless")
+
+
 @dataclass(frozen=True)
 class Configuration:
     name: str
     haptic_feedback: bool
-    camera_calibration: bool
-    thesis_name: str  # as Tables 7 and 8 print it
+    calibration: str  # one of CALIBRATIONS
+    thesis_name: str | None  # as Tables 7 and 8 print it; None: not in the thesis
+
+    def __post_init__(self):
+        if self.calibration not in CALIBRATIONS:
+            raise ConfigurationError(
+                f"configuration {self.name}: calibration = {self.calibration!r}: one of "
+                f"{', '.join(CALIBRATIONS)}"
+            )
 
 
 CONFIGURATIONS = {
-    "NCNH": Configuration("NCNH", False, False, "NCNH"),
-    "SCNH": Configuration("SCNH", False, True, "SCNH"),
-    "SHNC": Configuration("SHNC", True, False, "NCSH"),
-    "SHSC": Configuration("SHSC", True, True, "SCSH"),
+    "NCNH": Configuration("NCNH", False, "cad", "NCNH"),
+    "SCNH": Configuration("SCNH", False, "camera", "SCNH"),
+    "SHNC": Configuration("SHNC", True, "cad", "NCSH"),
+    "SHSC": Configuration("SHSC", True, "camera", "SCSH"),
+    "SHML": Configuration("SHML", True, "markerless", None),
 }
-ALIASES = {"NCSH": "SHNC", "SCSH": "SHSC"}
-ORDER = ("NCNH", "SCNH", "SHNC", "SHSC")
+ALIASES = {"NCSH": "SHNC", "SCSH": "SHSC", "MLSH": "SHML"}
+#: every configuration in report order; the thesis's four (the default run) first
+ORDER = ("NCNH", "SCNH", "SHNC", "SHSC", "SHML")
+THESIS_ORDER = ORDER[:4]
+DEFAULT_CONFIGS = ",".join(THESIS_ORDER)
 
 #: Table 7, global position error [mm]: mean, SD, printed "SD of the mean" (= SD / n).
 THESIS_TABLE7 = {
@@ -46,6 +66,14 @@ THESIS_TABLE8 = {
 }
 THESIS_TRIALS = 4
 TARGET_DIAMETER = 0.005  # m (thesis 7.2)
+
+
+def label(name):
+    """'SHNC (thesis NCSH)', 'SHSC (thesis SCSH)', 'NCNH', 'SHML (not in the thesis)'."""
+    thesis = CONFIGURATIONS[name].thesis_name
+    if thesis is None:
+        return f"{name} (not in the thesis)"
+    return name if thesis == name else f"{name} (thesis {thesis})"
 
 
 def parse_configurations(text):

@@ -12,7 +12,9 @@ or CAD chain (experiments.calibration_sim). Deterministic for a seed: every rand
 from the trial's seed, and nothing reads the wall clock.
 
 Nothing here branches on the configuration's name: only ``haptic_feedback`` (the station's
-switch) and ``camera_calibration`` (which chain) differ.
+switch) and ``calibration`` (CAD, markers or markerless) differ. A markerless registration the
+bounds refuse ends the trial without a hole (status "calibration refused: ..."), as the running
+system would stop before home: kuka_test gets no workspace centre.
 """
 
 import time
@@ -20,7 +22,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from camera.registration import RegistrationError
 from experiments.calibration_sim import SimWorldModel, draw_trial_world
+from experiments.material import HeightFieldBlock
 from experiments.operator import PHASES, OperatorParams, SimulatedOperator
 from experiments.operator_params import CONFIG_FILE as OPERATOR_CONFIG_FILE
 from experiments.operator_params import OperatorConfig
@@ -110,7 +114,13 @@ class LockstepEngine:
         cfg = self.kuka_config
         world = SimWorldModel(world=draw_trial_world(seed)) if self.draw_worlds else self.world
         provisional = setupROS(cfg)
-        cal = world.calibrate(configuration.camera_calibration, provisional, rng=rng)
+        try:
+            cal = world.calibrate(configuration.calibration, provisional, rng=rng)
+        except RegistrationError as e:  # computation.py answers /camera/calibrate "failed"
+            row.status = f"calibration refused: {e}"
+            row.wall_time_s = time.perf_counter() - wall
+            untouched = HeightFieldBlock(0.5 * cfg.tool_thickness, centre=world.target_in_block[:2])
+            return row, untouched, Trajectory()
         ws_center = cal.T_kuka_ws[:3, 3]
         row.calibration_error_mm = float(np.linalg.norm(ws_center - world.true_hole)) * 1e3
         teleop = setupROS(cfg, ws_center)

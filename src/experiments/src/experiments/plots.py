@@ -40,7 +40,12 @@ def _bars(ax, stats, colour):
     )
     ax.axhline(0.0, color="k", lw=0.8)
     ax.set_xticks(range(len(names)))
-    ax.set_xticklabels([f"{n}\n(thesis {CONFIGURATIONS[n].thesis_name})" for n in names])
+    ax.set_xticklabels([_tick(n) for n in names])
+
+
+def _tick(name):
+    thesis = CONFIGURATIONS[name].thesis_name
+    return f"{name}\n(thesis {thesis})" if thesis else f"{name}\n(not in the thesis)"
 
 
 def position_error(path, rows):
@@ -112,7 +117,7 @@ def holes(path, surfaces, target_xy, half=0.005):
         w = max(half * 1e3, 0.5 * max(abs(hx - tx), abs(hy - ty)) + 4.0)
         ax.set_xlim(cx - w, cx + w)
         ax.set_ylim(cy - w, cy + w)
-        ax.set_title(f"{name} (thesis {CONFIGURATIONS[name].thesis_name})")
+        ax.set_title(_tick(name).replace("\n", " "), fontsize=9)
         ax.set_xlabel("x [mm]")
     axes[0].set_ylabel("y [mm] (qr_cut)")
     fig.suptitle("Drilled holes, top view (Fig. 7.1); dashed: the 5 mm target")
@@ -133,6 +138,8 @@ def trajectories(path, tracks, target_xy, drill_phases=(3,)):
     for k, name in enumerate(names):
         top, side = axes[0, k], axes[1, k]
         for _, tip, phase in tracks[name]:
+            if len(tip) == 0:  # a trial that ended before the task (calibration refused)
+                continue
             p = np.asarray(tip) * 1e3
             near = p[:, 2] < 5.0
             drilling = np.isin(phase, drill_phases)

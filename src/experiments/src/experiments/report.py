@@ -3,17 +3,18 @@
 Per configuration (in the thesis's order and names), over the trials that produced a hole: the
 mean error, the sample standard deviation and the standard error of the mean SEM = SD/sqrt(n).
 The thesis's third column, printed as "standard deviation of the mean", equals SD/n; it is
-shown as published, with our SD/n beside it for a like-for-like comparison.
+shown as published, with our SD/n beside it for a like-for-like comparison. A configuration
+the thesis did not run (SHML, markerless) shows "—" in the thesis's columns.
 """
 
 import numpy as np
 
 from experiments.configurations import (
-    CONFIGURATIONS,
     ORDER,
     THESIS_TABLE7,
     THESIS_TABLE8,
     THESIS_TRIALS,
+    label,
 )
 from experiments.stats import summarise
 
@@ -40,12 +41,11 @@ def _table(title, rows, column, thesis, unit="mm"):
     for name in ORDER:
         if name not in s:
             continue
-        c, v = CONFIGURATIONS[name], s[name]
-        label = name if c.thesis_name == name else f"{name} (thesis {c.thesis_name})"
-        t = thesis.get(name, (np.nan,) * 3)
+        v = s[name]
+        t = " | ".join(f"{x:.3f}" for x in thesis[name]) if name in thesis else "— | — | —"
         lines.append(
-            f"| {label} | {v.n} | {v.mean:.3f} | {v.sd:.3f} | {v.sem:.3f} | {v.thesis_sdm:.3f} "
-            f"| {t[0]:.3f} | {t[1]:.3f} | {t[2]:.3f} |"
+            f"| {label(name)} | {v.n} | {v.mean:.3f} | {v.sd:.3f} | {v.sem:.3f} "
+            f"| {v.thesis_sdm:.3f} | {t} |"
         )
     return lines + [""]
 

@@ -2,7 +2,8 @@
 
 Per trial: a free TCP port for a master of its own (``roslaunch -p``), ROS_HOME and every file
 in the trial's directory, ``experiments/launch/trial.launch`` (full_system.launch with
-haptic_feedback and camera_calibration set by the configuration, the simulated operator with
+haptic_feedback and camera_calibration set by the configuration (LAUNCH_CALIBRATION: false,
+true or markerless), the simulated operator with
 the trial's seed, a fresh block: the live material_removal.py node). The trial ends when the
 removal node has written its result (the operator's DONE); then the launch is interrupted
 (SIGINT to its process group) and the block is scanned like the lockstep engine's.
@@ -26,6 +27,7 @@ import yaml
 
 from experiments.calibration_sim import SimWorldModel, draw_trial_world
 from experiments.lockstep import Trajectory, TrialStoppedError
+from experiments.material import HeightFieldBlock
 from experiments.runner import block_from_surface, load_surface, load_track
 from experiments.trial import TrialRow, evaluate
 from kuka.config import CONFIG_FILE, load_config
@@ -33,7 +35,14 @@ from kuka.ws_center import WsCenterError, read_ws_center
 
 PHASE_LINE = re.compile(r"sim_operator: ([A-Z_]+)\b")
 DIED_LINE = re.compile(r"REQUIRED process \[([^\]]+)\] has died")
+REFUSED_LINE = re.compile(r"computation: (markerless registration refused: [^\n]*)")
+#: full_system.launch's camera_calibration value of each calibration mode
+LAUNCH_CALIBRATION = {"cad": "false", "camera": "true", "markerless": "markerless"}
 RESULT_FILES = ("result.yaml", "surface.npz", "trajectory.npz", "KukaTWS.csv")
+
+
+class CalibrationRefusedError(RuntimeError):
+    """computation.py refused the markerless registration: the trial ends without a hole."""
 
 
 def free_port():
@@ -71,7 +80,7 @@ class RosEngine:
             "experiments",
             "trial.launch",
             f"haptic_feedback:={flag[configuration.haptic_feedback]}",
-            f"camera_calibration:={flag[configuration.camera_calibration]}",
+            f"camera_calibration:={LAUNCH_CALIBRATION[configuration.calibration]}",
             f"seed:={seed}",
             f"out_dir:={directory}",
             f"kuka_config:={self.kuka_config_file}",
@@ -107,6 +116,8 @@ class RosEngine:
             )
             try:
                 self._wait(launch, directory, log_path, progress)
+            except CalibrationRefusedError as e:
+                return self._refused(configuration, trial, seed, world, str(e), wall)
             finally:
                 for proc in (launch, master):
                     self._stop(proc)
@@ -132,11 +143,25 @@ class RosEngine:
         row.wall_time_s = time.perf_counter() - wall
         return row, block, traj
 
+    def _refused(self, configuration, trial, seed, world, reason, wall):
+        """The row, an untouched block and no trajectory of a trial whose calibration was
+        refused (as the lockstep engine's)."""
+        row = TrialRow.start(configuration, trial, seed, self.name)
+        row.status = f"calibration refused: {reason}"
+        block = HeightFieldBlock(
+            0.5 * self.kuka_config.tool_thickness, centre=world.target_in_block[:2]
+        )
+        row.wall_time_s = time.perf_counter() - wall
+        return row, block, Trajectory()
+
     def _wait(self, launch, directory, log_path, progress):
         start = time.monotonic()
         phase = "LAUNCHING"
         while not (directory / "result.yaml").is_file():
             text = Path(log_path).read_text(errors="replace")
+            refused = REFUSED_LINE.search(text)
+            if refused:
+                raise CalibrationRefusedError(refused.group(1))
             died = DIED_LINE.search(text)
             if died or launch.poll() is not None:
                 who = f"required node {died.group(1)} died" if died else "roslaunch ended"

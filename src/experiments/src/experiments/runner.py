@@ -89,6 +89,23 @@ class Runner:
         except OSError as e:
             raise RunnerError(f"--out {out}: cannot create it: {e}") from e
         self.csv = self.out / "trials.csv"
+        self._upgrade_csv()
+
+    def _upgrade_csv(self):
+        """A trials.csv of an older format (other columns) is rewritten in today's, so the rows
+        appended next share its header."""
+        if not self.csv.is_file():
+            return
+        with open(self.csv, newline="", encoding="utf-8") as f:
+            header = next(csv.reader(f), [])
+        if header == TrialRow.columns():
+            return
+        rows = read_rows(self.csv)
+        with open(self.csv, "w", newline="", encoding="utf-8") as f:
+            w = csv.DictWriter(f, fieldnames=TrialRow.columns())
+            w.writeheader()
+            w.writerows(r.as_dict() for r in rows)
+        self.log(f"{self.csv}: {len(rows)} rows rewritten in the current format")
 
     def _key(self, row):
         return (row.engine, row.configuration, row.trial, row.seed)

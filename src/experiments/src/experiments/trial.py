@@ -19,6 +19,10 @@ def trial_seed(seed, trial):
     return int(seed) * 1000 + int(trial)
 
 
+#: trials.csv before the calibration modes: its camera_calibration column (bool)
+LEGACY_CALIBRATION = {"True": "camera", "False": "cad"}
+
+
 @dataclass
 class TrialRow:
     """One row of trials.csv."""
@@ -28,7 +32,7 @@ class TrialRow:
     seed: int
     engine: str
     haptic_feedback: bool
-    camera_calibration: bool
+    calibration: str  # "cad" | "camera" | "markerless" (experiments.configurations)
     status: str  # "ok" or why the trial has no hole
     error_x_mm: float = float("nan")  # hole centre - target, qr_cut
     error_y_mm: float = float("nan")
@@ -55,7 +59,12 @@ class TrialRow:
 
     @classmethod
     def from_strings(cls, d):
+        """A row of trials.csv (strings); a row of the four-configuration format (a bool
+        camera_calibration column: True camera, False CAD) is read into the calibration mode."""
         kinds = {f.name: f.type for f in fields(cls)}
+        d = dict(d)
+        if "camera_calibration" in d and "calibration" not in d:
+            d["calibration"] = LEGACY_CALIBRATION[str(d.pop("camera_calibration"))]
         out = {}
         for k, v in d.items():
             kind = kinds[k]
@@ -79,7 +88,7 @@ class TrialRow:
             seed,
             engine,
             configuration.haptic_feedback,
-            configuration.camera_calibration,
+            configuration.calibration,
             "ok",
         )
 

@@ -103,21 +103,30 @@ def calibration_joints(teleop, position, q_start=None):
 
 
 def load_camera_in_flange(path=CAMERA_MOUNT_FILE):
-    """camera_rgb_optical_frame in iiwa_link_ee (4, 4) [m] from camera_mount.yaml; a missing
-    key or a value that is not 3 finite numbers is a CalibrationError naming file and key."""
+    """camera_rgb_optical_frame in iiwa_link_ee (4, 4) [m] from camera_mount.yaml."""
+    return load_mount_transform(path, "rgb_optical_in_flange")
+
+
+def load_depth_in_rgb(path=CAMERA_MOUNT_FILE):
+    """camera_depth_optical_frame in camera_rgb_optical_frame (4, 4) [m] from camera_mount.yaml."""
+    return load_mount_transform(path, "depth_optical_in_rgb_optical")
+
+
+def load_mount_transform(path, name):
+    """The transform (4, 4) [m] of camera_mount.yaml's entry ``name`` (xyz [m], rpy [rad]); a
+    missing key or a value that is not 3 finite numbers is a CalibrationError naming file and
+    key."""
     try:
         with open(path, encoding="utf-8") as f:
-            mount = yaml.safe_load(f)["rgb_optical_in_flange"]
+            mount = yaml.safe_load(f)[name]
         values = {key: np.asarray(mount[key], dtype=float) for key in ("xyz", "rpy")}
     except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError) as e:
         raise CalibrationError(
-            f"{path}: rgb_optical_in_flange needs xyz [m] and rpy [rad], 3 numbers each ({e!r})"
+            f"{path}: {name} needs xyz [m] and rpy [rad], 3 numbers each ({e!r})"
         ) from e
     for key, v in values.items():
         if v.shape != (3,) or not np.all(np.isfinite(v)):
-            raise CalibrationError(
-                f"{path}: rgb_optical_in_flange.{key} = {v.tolist()}: 3 finite numbers"
-            )
+            raise CalibrationError(f"{path}: {name}.{key} = {v.tolist()}: 3 finite numbers")
     roll, pitch, yaw = values["rpy"]
     T = np.eye(4)
     T[:3, :3] = abc_to_rotation([yaw, pitch, roll])  # URDF rpy: Rz(yaw) Ry(pitch) Rx(roll)

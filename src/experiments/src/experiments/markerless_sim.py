@@ -1,0 +1,126 @@
+"""The markerless calibration of a trial in one process, as the running system does it.
+
+What full_system.launch does with ``camera_calibration:=markerless``, with the same libraries:
+kuka_test moves the robot to ``markerless_calibration_position`` (the launch argument's
+default, read from full_system.launch) with the tool facing down (kuka.calibration_pose); the
+camera node renders the depth image of the world's solids (camera.sim_solids: the blocks at
+their true, drawn places, the work block with its hole) from the TRUE depth camera (the tf pose
+of camera_depth_optical_frame composed with the world's mount error) with the structured-light
+noise of camera.launch's ``depth_noise_config`` (camera.depth_noise); computation.py takes
+camera.launch's ``markerless_frames`` depth images with the pose tf gives (the NOMINAL mount),
+registers the block model to them (camera.registration, bounds in ``markerless_config``) and
+gives T_KUKA^WS = T_KUKA^block T_CUT^WS (camera.chain.block_chain). So the centre's error comes
+from the world's errors (block placement, camera mount, pose repeatability) and the depth noise
+only. A refused registration raises camera.registration.RegistrationError. Frames: iiwa_link_0,
+metres.
+"""
+
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+import rospkg
+
+from camera.block_solid import BlockModel
+from camera.chain import block_chain, m_to_mm, mm_to_m
+from camera.depth_noise import DepthNoise, DepthNoiseModel
+from camera.depth_render import render_solid_depth
+from camera.registration import MarkerlessRegistration, RegistrationConfig, View
+from camera.sim_render import ACUSENSE_DEPTH, depth_to_points
+from camera.sim_solids import world_solids
+from kuka.calibration_pose import (
+    calibration_joints,
+    camera_pose,
+    load_camera_in_flange,
+    load_depth_in_rgb,
+    parse_calibration_position,
+)
+
+
+class LaunchDefaultError(ValueError):
+    """A launch file without the argument (or its default) the lockstep engine reads."""
+
+
+def launch_default(path, name):
+    """The default of ``<arg name=name default=...>`` in the launch file ``path`` (a string)."""
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError) as e:
+        raise LaunchDefaultError(f"{path}: cannot read the launch file: {e}") from e
+    for arg in root.iter("arg"):
+        if arg.get("name") == name and arg.get("default") is not None:
+            return arg.get("default")
+    raise LaunchDefaultError(f"{path}: no <arg name={name!r} default=...>")
+
+
+@dataclass(frozen=True)
+class MarkerlessFiles:
+    """The files the markerless calibration reads: the two launch files (calibration position,
+    frames) and the camera package's block model, depth noise and registration bounds."""
+
+    full_system_launch: Path
+    camera_launch: Path
+    block_model: Path
+    depth_noise: Path
+    registration: Path
+
+    @classmethod
+    def default(cls):
+        pack = rospkg.RosPack()
+        camera = Path(pack.get_path("camera"))
+        return cls(
+            Path(pack.get_path("teleop_tests")) / "launch" / "full_system.launch",
+            camera / "launch" / "camera.launch",
+            camera / "config" / "block_model.yaml",
+            camera / "config" / "depth_noise.yaml",
+            camera / "config" / "markerless.yaml",
+        )
+
+
+class MarkerlessCamera:
+    """The depth camera, its noise and the registration of one calibration set-up."""
+
+    def __init__(self, cad, files=None):
+        self.files = files or MarkerlessFiles.default()
+        self.cad = cad
+        self.model = BlockModel.load(self.files.block_model, cad.cut_to_ws_mm)
+        self.noise = DepthNoiseModel.load(self.files.depth_noise)
+        self.registration = MarkerlessRegistration(
+            self.model, cad.cut_to_ws_mm, RegistrationConfig.load(self.files.registration)
+        )
+        self.position = parse_calibration_position(
+            launch_default(self.files.full_system_launch, "markerless_calibration_position"),
+            "full_system.launch markerless_calibration_position",
+        )
+        self.frames = int(launch_default(self.files.camera_launch, "markerless_frames"))
+        self.depth_in_flange = load_camera_in_flange() @ load_depth_in_rgb()
+
+    def depth_camera(self, teleop):
+        """camera_depth_optical_frame (4, 4) [m] at the calibration pose, as tf gives it."""
+        q = calibration_joints(teleop, self.position)
+        return camera_pose(teleop, q, self.depth_in_flange)
+
+    def views(self, world, T_nominal, rng, frames=None):
+        """``frames`` noisy depth views (camera.registration.View, at the nominal pose) of the
+        world (camera.sim_world.SimWorld) rendered from the true camera."""
+        T_true = T_nominal if world.T_mount_error is None else T_nominal @ world.T_mount_error
+        faces = world_solids(world, self.model, self.cad.cut_to_ws_mm)
+        depth, cos = render_solid_depth(world.scene, faces, T_true, ACUSENSE_DEPTH)
+        noise = DepthNoise(self.noise, depth.shape, seed=int(rng.integers(1 << 31)))
+        prepared = noise.prepare(depth, cos)
+        return [
+            View(
+                depth_to_points(noise.apply(depth, prepared), ACUSENSE_DEPTH)[0],
+                T_nominal,
+                ACUSENSE_DEPTH,
+            )
+            for _ in range(frames or self.frames)
+        ]
+
+    def calibrate(self, world, teleop, rng, frames=None):
+        """(T_kuka_ws (4, 4, m), camera.registration.Registration) of a markerless calibration
+        of ``world`` at the calibration pose of ``teleop`` (the provisional
+        kuka.setup_ros.Teleop). Raises RegistrationError (refused) and CalibrationError."""
+        r = self.registration.register(self.views(world, self.depth_camera(teleop), rng, frames))
+        chain = block_chain(m_to_mm(r.T_world_block), self.cad)
+        return mm_to_m(chain.T_kuka_ws), r
