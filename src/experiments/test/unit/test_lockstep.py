@@ -61,3 +61,16 @@ def test_haptic_feedback_holds_the_burr_on_the_guide(engine, ncnh):
     assert shnc.calibration_error_mm == pytest.approx(ncnh[0].calibration_error_mm)
     lateral = np.hypot(shnc.error_x_mm, shnc.error_y_mm)
     assert lateral < shnc.calibration_error_mm + 0.5
+
+
+def test_markerless_calibration_guides_the_burr_to_its_centre(engine, ncnh):
+    """SHML (haptics, markerless): the same seed and world as NCNH; the registration's centre
+    is off the true hole by the world's camera-mount error (world.yaml), not by CAD's, and the
+    guide holds the hole at that calibrated centre (as SHNC's at CAD's)."""
+    shml, _, _ = engine.run(CONFIGURATIONS["SHML"], 0, 5)
+    assert shml.status == "ok" and shml.calibration == "markerless"
+    assert shml.max_force_n > ncnh[0].max_force_n
+    assert math.isfinite(shml.calibration_error_mm)
+    assert shml.calibration_error_mm != pytest.approx(ncnh[0].calibration_error_mm, abs=0.01)
+    lateral = np.hypot(shml.error_x_mm, shml.error_y_mm)
+    assert lateral < shml.calibration_error_mm + 0.5
