@@ -6,6 +6,11 @@ its own full_system.launch on its own master port); trials.csv, report.md and th
 exist and hold finite values.
 ~mode "agreement": the same configuration (SHSC) and seed through both engines give the same
 hole: centre (x, y) within 0.1 mm, diameter within DIAMETER_TOLERANCE.
+~mode "markerless": one SHML trial (camera_calibration:=markerless) through the ROS engine
+drills a hole; its workspace centre (the trial's KukaTWS.csv) is the lockstep engine's
+markerless calibration of the same drawn world within MARKERLESS_TOLERANCE (the same world and
+mount error; the depth noise and the robot's reached calibration pose differ), and the report
+shows SHML without thesis numbers.
 """
 
 import csv
@@ -27,6 +32,8 @@ from experiments.runner import FIGURES
 # the tool path. Until that is modelled in the lockstep engine (or shown to be load alone), the
 # test holds the engines to 0.1 mm and the docs say the 0.05 mm target is not met.
 DIAMETER_TOLERANCE = 0.1  # [mm]
+
+MARKERLESS_TOLERANCE = 0.5  # [mm], the issue's markerless target
 
 ENGINE_COLUMNS = (
     "error_global_mm",
@@ -81,6 +88,8 @@ class TestEngines(unittest.TestCase):
             self.assertNotIn("nan", report.lower())
             for name in FIGURES:
                 self.assertEqual((out / name).read_bytes()[:4], b"\x89PNG", name)
+        elif mode == "markerless":
+            self.markerless(out)
         else:
             ros = run(out / "ros", "ros", "SHSC")[0]
             lockstep = run(out / "lockstep", "lockstep", "SHSC")[0]
@@ -92,6 +101,43 @@ class TestEngines(unittest.TestCase):
             self.assertAlmostEqual(
                 a, b, delta=DIAMETER_TOLERANCE, msg=f"diameter: ros {a}, lockstep {b}"
             )
+
+    def markerless(self, out):
+        import numpy as np
+
+        from experiments.calibration_sim import SimWorldModel, draw_trial_world
+        from kuka.config import CONFIG_FILE, load_config
+        from kuka.setup_ros import setupROS
+        from kuka.ws_center import read_ws_center
+
+        row = run(out, "ros", "SHML")[0]
+        self.assertEqual((row["configuration"], row["calibration"]), ("SHML", "markerless"))
+        self.assertEqual(row["status"], "ok", row)
+        for key in ENGINE_COLUMNS:
+            self.assertTrue(math.isfinite(float(row[key])), (key, row[key]))
+        seed = int(row["seed"])
+        ros = read_ws_center(out / "trials" / "SHML_0" / "KukaTWS.csv")[:3, 3]
+        world = SimWorldModel(world=draw_trial_world(seed))
+        cal = world.calibrate("markerless", setupROS(load_config(CONFIG_FILE)))
+        lockstep = cal.T_kuka_ws[:3, 3]
+        gap = float(np.linalg.norm(ros - lockstep)) * 1e3
+        rospy.loginfo(
+            "markerless centre: ros %s, lockstep %s m (%.3f mm apart), truth %s; row %s",
+            ros.round(5).tolist(),
+            lockstep.round(5).tolist(),
+            gap,
+            world.true_hole.round(5).tolist(),
+            row,
+        )
+        self.assertLess(gap, MARKERLESS_TOLERANCE)
+        self.assertAlmostEqual(
+            float(row["calibration_error_mm"]),
+            float(np.linalg.norm(ros - world.true_hole)) * 1e3,
+            places=6,
+        )
+        report = (out / "report.md").read_text()
+        self.assertIn("| SHML (not in the thesis) | 1 |", report)
+        self.assertIn("| — | — | — |", report)
 
 
 if __name__ == "__main__":

@@ -8,8 +8,8 @@ records, topic_tools' throttle republishes the camera's RGB at ~camera_rate Hz o
 ~record_at_start = record:=.
 
 Parameters: ~output_dir (existing directory), ~robot, ~camera_calibration, ~haptic_feedback
-(they name the bag: <date>_<time>_<SHSC|SHNC|SCNH|NCNH>_<robot>.bag), ~camera_rate (1 Hz),
-~record_at_start (false).
+(they name the bag: <date>_<time>_<SHSC|SHNC|SCNH|NCNH|SHML|MLNH>_<robot>.bag; ML: markerless),
+~camera_rate (1 Hz), ~record_at_start (false).
 """
 
 import os
@@ -31,11 +31,16 @@ from omni.recording import (
 )
 
 
+def calibration_mode(value):
+    """~camera_calibration as full_system.launch gives it: a bool, or "markerless"."""
+    return "markerless" if value == "markerless" else bool(value)
+
+
 def read_params():
     p = {
         "output_dir": str(rospy.get_param("~output_dir", os.environ.get("ROS_HOME", "/tmp"))),
         "robot": str(rospy.get_param("~robot", "LBR7R800")),
-        "camera_calibration": bool(rospy.get_param("~camera_calibration", True)),
+        "camera_calibration": calibration_mode(rospy.get_param("~camera_calibration", True)),
         "haptic_feedback": bool(rospy.get_param("~haptic_feedback", True)),
         "camera_rate": float(rospy.get_param("~camera_rate", 1.0)),
         "record_at_start": bool(rospy.get_param("~record_at_start", False)),

@@ -57,7 +57,10 @@ class RecordingError(ValueError):
 
 
 def configuration_name(camera_calibration, haptic_feedback):
-    """The thesis's configuration name (7.1): SHSC, SHNC, SCNH or NCNH."""
+    """The thesis's configuration name (7.1): SHSC, SHNC, SCNH or NCNH; camera_calibration
+    "markerless" (full_system.launch's third mode, not in the thesis): SHML or MLNH."""
+    if camera_calibration == "markerless":
+        return "SHML" if haptic_feedback else "MLNH"
     if haptic_feedback:
         return "SHSC" if camera_calibration else "SHNC"
     return "SCNH" if camera_calibration else "NCNH"

@@ -20,6 +20,8 @@ def test_configuration_names_are_the_thesis_four():
     assert configuration_name(camera_calibration=True, haptic_feedback=False) == "SCNH"
     assert configuration_name(camera_calibration=False, haptic_feedback=True) == "SHNC"
     assert configuration_name(camera_calibration=True, haptic_feedback=True) == "SHSC"
+    assert configuration_name(camera_calibration="markerless", haptic_feedback=True) == "SHML"
+    assert configuration_name(camera_calibration="markerless", haptic_feedback=False) == "MLNH"
 
 
 def test_bag_is_named_by_date_configuration_and_robot(tmp_path):
