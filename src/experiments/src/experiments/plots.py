@@ -43,16 +43,22 @@ def _bars(ax, stats, colour):
     ax.set_xticklabels([_tick(n) for n in names])
 
 
+def _bar_size(stats):
+    """Figure size (in) of a bar chart: 6 x 4, wider from five bars on (their labels)."""
+    return (max(6.0, 1.5 * len(stats)), 4.0)
+
+
 def _tick(name):
     thesis = CONFIGURATIONS[name].thesis_name
-    return f"{name}\n(thesis {thesis})" if thesis else f"{name}\n(not in the thesis)"
+    return f"{name}\n(thesis {thesis})" if thesis else f"{name}\n(no thesis data)"
 
 
 def position_error(path, rows):
     """Figure 7.3: global position error, mean with SD bars."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(6, 4))
-    _bars(ax, _by_config(rows, "error_global_mm"), "tab:blue")
+    stats = _by_config(rows, "error_global_mm")
+    fig, ax = plt.subplots(figsize=_bar_size(stats))
+    _bars(ax, stats, "tab:blue")
     ax.set(ylabel="global position error [mm]", title="Position error (Fig. 7.3), bars: SD")
     fig.tight_layout()
     fig.savefig(path, dpi=90)
@@ -62,8 +68,8 @@ def position_error(path, rows):
 def axis_errors(path, rows):
     """Figure 7.4: the error per axis, mean with SD bars."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(7, 4))
     stats = [_by_config(rows, f"error_{a}_mm") for a in "xyz"]
+    fig, ax = plt.subplots(figsize=(max(7.0, 1.5 * len(stats[0])), 4.0))
     names = list(stats[0])
     x = np.arange(len(names))
     for k, (a, s) in enumerate(zip("xyz", stats, strict=True)):
@@ -88,8 +94,9 @@ def axis_errors(path, rows):
 def diameter_error(path, rows):
     """Figure 7.5: diameter error against 5 mm, mean with SD bars."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(6, 4))
-    _bars(ax, _by_config(rows, "diameter_error_mm"), "tab:orange")
+    stats = _by_config(rows, "diameter_error_mm")
+    fig, ax = plt.subplots(figsize=_bar_size(stats))
+    _bars(ax, stats, "tab:orange")
     ax.set(ylabel="diameter error [mm]", title="Diameter error vs 5 mm (Fig. 7.5), bars: SD")
     fig.tight_layout()
     fig.savefig(path, dpi=90)
