@@ -24,13 +24,15 @@ ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "docs" / "bench" / "ros_streams.md"
 RATE = 1000.0
 
-CASES = [  # (label, message type, subscriber: none | full | raw)
+CASES = [  # (label, message type, subscriber: none | full | raw, publisher: queued | sync)
     ("PoseStamped, no subscriber", "PoseStamped", "none"),
     ("PoseStamped (/HapticDev/pose, /Pose4kuka)", "PoseStamped", "full"),
+    ("the same, published synchronously (queue_size=None)", "PoseStamped", "full", "sync"),
     ("JointState, 7 names (/kuka/command, /sim_iiwa/command)", "JointState", "full"),
     ("the same, subscriber with rospy.AnyMsg + raw unpack", "JointState", "raw"),
     ("WorkspaceStatus (/kuka/workspace_status)", "WorkspaceStatus", "full"),
     ("the same, subscriber with rospy.AnyMsg + raw unpack", "WorkspaceStatus", "raw"),
+    ("the same, published synchronously (queue_size=None)", "WorkspaceStatus", "raw", "sync"),
 ]
 
 
@@ -54,12 +56,13 @@ def message(kind):
     return WorkspaceStatus, msg
 
 
-def publisher(kind, duration):
+def publisher(kind, duration, queue):
     import rospy
 
     cls, msg = message(kind)
     rospy.init_node("bench_pub", disable_signals=True)
-    pub = rospy.Publisher("/bench_stream", cls, queue_size=100, tcp_nodelay=True)
+    size = None if queue == "sync" else 100  # None: written in publish(), no queue thread
+    pub = rospy.Publisher("/bench_stream", cls, queue_size=size, tcp_nodelay=True)
     time.sleep(1.5)  # the subscriber connects
     period, n = 1.0 / RATE, 0
     start, cpu0 = time.monotonic(), time.process_time()
@@ -111,7 +114,7 @@ def free_port():
         return s.getsockname()[1]
 
 
-def run_case(kind, mode, duration, env):
+def run_case(kind, mode, queue, duration, env):
     me = [sys.executable, __file__]
     sub = None
     if mode != "none":
@@ -123,7 +126,7 @@ def run_case(kind, mode, duration, env):
         )
         time.sleep(1.0)
     pub = subprocess.run(
-        [*me, "--role", "pub", "--kind", kind, "--duration", str(duration)],
+        [*me, "--role", "pub", "--kind", kind, "--queue", queue, "--duration", str(duration)],
         env=env,
         stdout=subprocess.PIPE,
         text=True,
@@ -143,10 +146,11 @@ def main():
     parser.add_argument("--role", choices=["main", "pub", "sub"], default="main")
     parser.add_argument("--kind", default="PoseStamped")
     parser.add_argument("--mode", default="full")
+    parser.add_argument("--queue", choices=["queued", "sync"], default="queued")
     parser.add_argument("--out", type=Path, default=OUT)
     args = parser.parse_args()
     if args.role == "pub":
-        return publisher(args.kind, args.duration)
+        return publisher(args.kind, args.duration, args.queue)
     if args.role == "sub":
         return subscriber(args.kind, args.mode, args.duration)
     port = free_port()
@@ -160,8 +164,8 @@ def main():
     rows = []
     try:
         time.sleep(2.0)
-        for label, kind, mode in CASES:
-            sent, got = run_case(kind, mode, args.duration, env)
+        for label, kind, mode, *queue in CASES:
+            sent, got = run_case(kind, mode, (queue or ["queued"])[0], args.duration, env)
             rows.append((label, sent, got))
             print(label, sent, got, flush=True)
     finally:
@@ -195,8 +199,9 @@ def main():
     lines += [
         "",
         "At 1 kHz, 100 us of CPU per message is 10 % of one core. The publisher pays "
-        "serialisation and one socket write per subscriber (rospy's queue thread); a subscriber "
-        "pays the socket read and the deserialisation, which AnyMsg skips.",
+        "serialisation and one socket write per subscriber (in rospy's queue thread, one per "
+        "connection, woken per message; with queue_size=None in the publishing thread); a "
+        "subscriber pays the socket read and the deserialisation, which AnyMsg skips.",
         "",
     ]
     text = "\n".join(lines)

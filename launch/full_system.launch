@@ -26,7 +26,8 @@
   <arg name="camera_rgb_rate" default="15.0" doc="simulated camera RGB rate [Hz] (Acusense 15); a 1600x1200 frame costs about 20 ms of CPU while the camera moves, about 5 ms while it stands (docs/benchmarks.md)"/>
   <arg name="camera_depth_rate" default="10.0" doc="simulated depth and point-cloud rate [Hz] (Acusense 10)"/>
   <arg name="omni_required" default="true" doc="false: the system keeps running when omni_node ends (the robot's watchdog takes it home)"/>
-  <arg name="publish_commands" default="false" doc="true: publish /kuka/command and /sim_iiwa/command for the latency report"/>
+  <arg name="publish_commands" default="false" doc="true: publish /kuka/command and /sim_iiwa/command (one message per command: the panel's latency)"/>
+  <arg name="command_log" default="false" doc="true: the commands batched on /kuka/command_log and /sim_iiwa/command_log (the demo's latency report)"/>
   <arg name="sim_world" default="$(find camera)/config/sim_world.yaml" doc="ground truth of the simulated world (a per-trial draw: camera.world_model); the camera renders it, the operator aims at its hole"/>
   <arg name="operator_seed" default="0" doc="seed of the simulated operator's per-trial draw (experiments/config/operator.yaml)"/>
   <!-- operator's station (issue 14): panel, session recording, the Sigma.7's auto-init -->
@@ -52,6 +53,7 @@
     <arg name="follow_main_loop" value="true"/>
     <arg name="calibration_position" value="$(eval arg('markerless_calibration_position') if arg('camera_calibration') == 'markerless' else 'config' if arg('camera_calibration') else '')"/>
     <arg name="publish_commands" value="$(arg publish_commands)"/>
+    <arg name="command_log" value="$(arg command_log)"/>
   </include>
 
   <include if="$(eval machine_role in ('both', 'robot_pc'))" file="$(find camera)/launch/camera.launch">

@@ -18,7 +18,7 @@ echo "demo: full_system.launch in simulation (master $ROS_MASTER_URI, logs in bu
 # of CPU per moving RGB frame, docs/camera.md).
 # roslaunch exits 0 even when a required node died: launch_watch.py judges its output.
 scripts/launch_watch.py --log "$RUN/roslaunch.log" -- roslaunch -p "$port" \
-  launch/full_system.launch operator:=true publish_commands:=true \
+  launch/full_system.launch operator:=true command_log:=true \
   output_dir:="$RUN" "$@" &
 launch=$!
 report=

@@ -10,6 +10,7 @@ add_message_files(FILES
   MarkerPose.msg
   MarkerPoseArray.msg
   SampleDrops.msg
+  CommandLog.msg
 )
 
 add_service_files(FILES

@@ -5,6 +5,10 @@ Subscribes image (/camera/rgb/image_raw) and camera_info (/camera/rgb/camera_inf
 for any ROS camera driver. Publishes /camera/markers (teleop_msgs/MarkerPoseArray), tf
 <camera frame> -> marker_<id>, /camera/rgb/debug_image, and /camera/relative_pose (qr_cut in
 qr_divot, mean of ~frames frames, latched) on /camera/calibrate or continuously (~continuous).
+Detection runs on every frame while a relative pose is being averaged (a calibration, or
+~continuous); between calibrations at most ~idle_rate frames a second are detected (2 Hz: the
+markers' tf and rviz stay alive; 0: none), because the detector on a 1600 x 1200 frame is most
+of this node's CPU and nothing needs every frame then (bench/bench_cpu_budget.py).
 """
 
 import sys
@@ -38,7 +42,11 @@ def read_params():
         "publish_debug": bool(rospy.get_param("~publish_debug", True)),
         "max_relative_z": float(rospy.get_param("~max_relative_z", 0.005)),
         "divot_frame": rospy.get_param("~divot_frame", "qr_divot"),
+        "idle_rate": rospy.get_param("~idle_rate", 2.0),
     }
+    rate = p["idle_rate"]
+    if isinstance(rate, bool) or not isinstance(rate, int | float) or not 0.0 <= rate <= 1000.0:
+        raise ReaderError(f"~idle_rate = {rate!r}: allowed range [0, 1000] Hz (0: never)")
     if not 1 <= p["frames"] <= 1000:
         raise ReaderError(f"~frames = {p['frames']}: allowed range [1, 1000]")
     if not 1.0 <= p["calibrate_timeout"] <= 3600.0:
@@ -55,6 +63,7 @@ class RGBReader:
         self.averager = None
         self.done = threading.Event()
         self.expected = sorted(self.markers.sides)
+        self._last_idle = -float("inf")  # wall time of the last detection between calibrations
         self.tf = tf2_ros.TransformBroadcaster()
         self.markers_pub = rospy.Publisher("/camera/markers", MarkerPoseArray, queue_size=5)
         self.debug_pub = rospy.Publisher("/camera/rgb/debug_image", Image, queue_size=2)
@@ -75,9 +84,22 @@ class RGBReader:
             self.detector = MarkerDetector(self.markers, K, D if len(D) else None)
             rospy.loginfo(f"RGB_reader: intrinsics from {msg.header.frame_id}: K = {K.tolist()}")
 
+    def wanted(self, now):
+        """Detect this frame? Always while averaging, else at most ~idle_rate per second."""
+        with self.lock:
+            if self.averager is not None and not self.averager.done:
+                return True
+        rate = self.p["idle_rate"]
+        if rate > 0 and now - self._last_idle >= 1.0 / rate:
+            self._last_idle = now
+            return True
+        return False
+
     def on_image(self, msg):
         if self.detector is None:
             rospy.logwarn_throttle(5.0, "RGB_reader: waiting for camera_info")
+            return
+        if not self.wanted(rospy.get_time()):
             return
         img = conversions.image_to_numpy(msg)
         result = self.detector.detect(img)

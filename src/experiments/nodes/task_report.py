@@ -2,12 +2,13 @@
 """task_report.py: watch one simulated drilling task and print its report (`make demo`).
 
 Subscribes /kuka/ws_center, /kuka/state (measured tool tip), /kuka/workspace_status,
-/HapticDev/state, /sim_operator/phase, and, for the end-to-end latency, /kuka/command
-(header.stamp = the haptic sample's stamp) and /sim_iiwa/command (header.stamp = arrival at
-the simulated server), matched by their joint values as the protocol rounds them (1e-4 rad).
-The three 1 kHz streams (/kuka/workspace_status and the two command echoes) are taken as
-rospy.AnyMsg and only the fields used are unpacked (experiments.raw_messages): no message
-object per sample (bench/bench_ros_streams.py measures the difference).
+/HapticDev/state, /sim_operator/phase, and, for the end-to-end latency, the batched command
+logs (teleop_msgs/CommandLog, `command_log:=true`) /kuka/command_log (stamps = the haptic
+samples' stamps) and /sim_iiwa/command_log (stamps = arrival at the simulated server), matched
+by their joint values as the protocol rounds them (1e-4 rad): 20 messages a second instead of
+two 1 kHz streams. The one 1 kHz stream left, /kuka/workspace_status, is taken as rospy.AnyMsg
+and only the fields used are unpacked (experiments.raw_messages): no message object per
+sample (bench/bench_ros_streams.py measures both savings).
 Prints the report when the operator is DONE and exits 0; exits 1 on ~timeout.
 
 Params: ~kuka_config, ~sim_world, ~markers_config, ~cad_config (the camera package's ground
@@ -25,10 +26,11 @@ from std_msgs.msg import String
 from experiments import raw_messages
 from experiments.task_report import TaskReport
 from experiments.world_model import hole_mouth
+from kuka.command_log import CommandLogError, rows
 from kuka.config import CONFIG_FILE, load_config
 from kuka.robot_model import load_robot_model
 from kuka.workspace import Workspace, WorkspaceError
-from teleop_msgs.msg import HapticState, KukaState, WorkspaceStatus
+from teleop_msgs.msg import CommandLog, HapticState, KukaState, WorkspaceStatus
 
 WORKSPACE_TOLERANCE = 1e-4  # m: measured tool tips may sit this far outside (servo tracking)
 
@@ -64,8 +66,8 @@ class TaskReportNode:
         rospy.Subscriber("/kuka/workspace_status", raw, self._on_status, queue_size=100)
         rospy.Subscriber("/HapticDev/state", HapticState, self._on_haptic, queue_size=10)
         rospy.Subscriber("/sim_operator/phase", String, self._on_phase, queue_size=10)
-        rospy.Subscriber("/kuka/command", raw, self._on_sent, queue_size=1000)
-        rospy.Subscriber("/sim_iiwa/command", raw, self._on_arrived, queue_size=1000)
+        rospy.Subscriber("/kuka/command_log", CommandLog, self._on_sent, queue_size=50)
+        rospy.Subscriber("/sim_iiwa/command_log", CommandLog, self._on_arrived, queue_size=50)
 
     def _on_centre(self, msg):
         p = msg.pose.position
@@ -102,15 +104,21 @@ class TaskReportNode:
     def _on_phase(self, msg):
         self.phase = msg.data
 
+    @staticmethod
+    def _commands(msg):
+        try:
+            return rows(msg.stamps, msg.positions, len(msg.joint_names))
+        except CommandLogError as e:
+            rospy.logerr_throttle(10.0, "task_report: a bad teleop_msgs/CommandLog: %s", e)
+            return []
+
     def _on_sent(self, msg):
-        fields = self._unpack(msg, "sensor_msgs/JointState", raw_messages.joint_state)
-        if fields is not None:
-            self.report.add_sent(fields[1], fields[0])
+        for stamp, joints in self._commands(msg):
+            self.report.add_sent(joints, stamp)
 
     def _on_arrived(self, msg):
-        fields = self._unpack(msg, "sensor_msgs/JointState", raw_messages.joint_state)
-        if fields is not None:
-            self.report.add_arrived(fields[1], fields[0])
+        for stamp, joints in self._commands(msg):
+            self.report.add_arrived(joints, stamp)
 
     def run(self):
         deadline = rospy.Time.now() + rospy.Duration(self.timeout)

@@ -10,6 +10,7 @@
   <arg name="calibration_position" default="" doc="'': no calibration move; 'config': config/calibration.yaml; or '[x, y, z]' mm (tool tip in iiwa_link_0): move there (guarded), call /camera/calibrate, wait for /kuka/ws_center (needs ws_center_source:=topic)"/>
   <arg name="follow_main_loop" default="false" doc="true: listener.py sends targets only while /HapticDev/state is MAIN_LOOP (the robot holds home while the haptic station homes)"/>
   <arg name="publish_commands" default="false" doc="true: kuka_test publishes /kuka/command and sim_iiwa /sim_iiwa/command (latency measurement)"/>
+  <arg name="command_log" default="false" doc="true: the same commands batched on /kuka/command_log and /sim_iiwa/command_log at 20 Hz (the demo's latency report; far cheaper)"/>
 
   <arg name="max_sample_age" default="0.1" doc="listener.py drops a /HapticDev/pose sample older or newer than this [s], (0.0001, 10] (kuka_test allows twice as much for /Pose4kuka); 0.1 s: 5-20 ms dropped too many on a loaded 2-core machine (docs/kuka.md)"/>
 
@@ -30,6 +31,7 @@
     <param name="robot" value="$(arg robot)"/>
     <param name="port" value="$(arg port)"/>
     <param name="publish_commands" value="$(arg publish_commands)"/>
+    <param name="command_log" value="$(arg command_log)"/>
   </node>
 
   <node name="kuka_test" pkg="kuka" type="kuka_test.py" output="screen" required="true">
@@ -42,6 +44,7 @@
     <param name="ws_center_source" value="$(arg ws_center_source)"/>
     <param name="calibration_position" value="$(arg calibration_position)"/>
     <param name="publish_commands" value="$(arg publish_commands)"/>
+    <param name="command_log" value="$(arg command_log)"/>
     <param name="max_sample_age" value="$(eval 2.0 * float(arg('max_sample_age')))"/>
   </node>
 

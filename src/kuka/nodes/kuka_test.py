@@ -30,8 +30,10 @@ ip), ~port (the config's port), ~port_param (name of a parameter holding the por
 ~ws_center_source topic), ~calibrate_service ("/camera/calibrate"; "" = do not call, only
 wait), ~ws_center_timeout (120 s), ~publish_commands (false; true: /kuka/command,
 sensor_msgs/JointState, header.stamp = the haptic stamp of the target that produced the
-command, position = the joints sent [rad], one message per servo command), ~max_sample_age
-(0.2 s, of the /Pose4kuka stamps).
+command, position = the joints sent [rad], one message per servo command), ~command_log
+(false; true: the same commands batched on /kuka/command_log, teleop_msgs/CommandLog, at
+~command_log_rate (20 Hz): what the demo's latency report reads, about 50 times cheaper than
+one message per command), ~max_sample_age (0.2 s, of the /Pose4kuka stamps).
 """
 
 import sys
@@ -47,6 +49,7 @@ from std_srvs.srv import Trigger, TriggerResponse
 
 from kuka import conversions
 from kuka.calibration_pose import CalibrationError, calibration_joints, parse_calibration_position
+from kuka.command_log import CommandLogBuffer
 from kuka.config import CONFIG_FILE, ConfigError, load_config
 from kuka.controller import HALTED, KukaController, Mode
 from kuka.guard import GuardError
@@ -56,7 +59,7 @@ from kuka.reset_policy import home_refusal, reset_refusal
 from kuka.sample_filter import SampleFilter, SampleFilterError, check_max_sample_age
 from kuka.setup_ros import SetupError, load_teleop, setupROS
 from kuka.ws_center import WS_CENTER_FILE, WsCenterError
-from teleop_msgs.msg import HapticState, KukaState, SampleDrops, WorkspaceStatus
+from teleop_msgs.msg import CommandLog, HapticState, KukaState, SampleDrops, WorkspaceStatus
 from teleop_msgs.srv import Calibrate
 
 BASE = "iiwa_link_0"
@@ -91,12 +94,22 @@ def read_sequence_params():
     publish_commands = rospy.get_param("~publish_commands", False)
     if not isinstance(publish_commands, bool):
         raise ConfigError(f"~publish_commands = {publish_commands!r}: must be true or false")
+    command_log = rospy.get_param("~command_log", False)
+    if not isinstance(command_log, bool):
+        raise ConfigError(f"~command_log = {command_log!r}: must be true or false")
+    log_rate = rospy.get_param("~command_log_rate", 20.0)
+    if isinstance(log_rate, bool) or not isinstance(log_rate, int | float):
+        raise ConfigError(f"~command_log_rate = {log_rate!r}: a number in [1, 200] Hz")
+    if not 1 <= log_rate <= 200:
+        raise ConfigError(f"~command_log_rate = {log_rate!r}: allowed range [1, 200] Hz")
     params = {
         "ws_center_source": source,
         "calibration_position": calibration,
         "calibrate_service": service,
         "ws_center_timeout": float(timeout),
         "publish_commands": publish_commands,
+        "command_log": command_log,
+        "command_log_rate": float(log_rate),
     }
     rospy.loginfo("%s: start-up sequence %s", rospy.get_name(), params)
     return params
@@ -158,6 +171,13 @@ class KukaTestNode:
         if params["publish_commands"]:
             self.command_pub = rospy.Publisher("/kuka/command", JointState, queue_size=100)
             self.command_msg = JointState(name=list(teleop.model.joint_names))
+        self.joint_names = list(teleop.model.joint_names)
+        self.command_log = None
+        if params["command_log"]:
+            self.command_log = CommandLogBuffer(len(teleop.model.joint_names))
+            self.command_log_pub = rospy.Publisher("/kuka/command_log", CommandLog, queue_size=5)
+            rospy.Timer(rospy.Duration(1.0 / params["command_log_rate"]), self.publish_command_log)
+        if params["publish_commands"] or params["command_log"]:
             self.controller.on_command = self.on_command
         self._ws_center = None
         self._at_home = None
@@ -223,11 +243,23 @@ class KukaTestNode:
         self._haptic = (msg.state, time.monotonic())
 
     def on_command(self, q, stamp):
-        """Loop thread: one /kuka/command per servo command (serialised in publish())."""
-        msg = self.command_msg
-        msg.header.stamp = stamp if stamp is not None else rospy.Time()
-        msg.position = q.tolist()
-        self.command_pub.publish(msg)
+        """Loop thread: one /kuka/command per servo command (serialised in publish()), and/or
+        one entry of the next /kuka/command_log batch."""
+        stamp = stamp if stamp is not None else rospy.Time()
+        if self.command_log is not None:
+            self.command_log.add(stamp.to_sec(), q)
+        if self.params["publish_commands"]:
+            msg = self.command_msg
+            msg.header.stamp = stamp
+            msg.position = q.tolist()
+            self.command_pub.publish(msg)
+
+    def publish_command_log(self, _event):
+        stamps, positions, dropped = self.command_log.drain()
+        if stamps or dropped:
+            msg = CommandLog(joint_names=self.joint_names, stamps=stamps, positions=positions)
+            msg.header.stamp, msg.dropped = rospy.Time.now(), dropped
+            self.command_log_pub.publish(msg)
 
     def on_ws_center(self, msg):
         self._ws_center = msg

@@ -2,27 +2,32 @@
 """listener.py (thesis 6.1.1, Appendix C): haptic pose -> scaled, constrained tool-tip target.
 
 Subscribes /HapticDev/pose (PoseStamped, sigma7_base). Publishes on every sample /Pose4kuka
-(PoseStamped in iiwa_link_0, the sample's stamp, the home tool orientation) and
-/kuka/workspace_status (teleop_msgs/WorkspaceStatus); /kuka/workspace_markers (latched
-MarkerArray: the workspace boundary) and /kuka/target_markers (raw and constrained target).
-A glitch (kuka.sample_filter: non-finite, zero or non-unit quaternion, a frame other than
-sigma7_base, a stamp not after the last accepted one, or more than ~max_sample_age old or in the
-future) is dropped and counted on /kuka/dropped_samples (teleop_msgs/SampleDrops) with one
-throttled warning. A finite target in a forbidden region (rule 4) is published on the status
-(RULE_FORBIDDEN, error) and sends no target; the node stays alive but sends no /Pose4kuka
-until kuka_test, which enters EMERGENCY on that status, has left EMERGENCY (/kuka/reset): the
-thesis shuts the application down instead, which left the robot without a supervisor.
-Params: ~config (kuka_params_rt.yaml), ~ws_center_file
-(KukaTWS.csv; empty: the centre of the configured limits), ~ws_center_source ("file": that
-file at start; "topic": wait for the latched /kuka/ws_center, PoseStamped in iiwa_link_0 [m],
-and redo setupROS on every new one, so that after a camera calibration the mapping's anchor is
-the one kuka_test.py homes to; haptic samples before the first centre are dropped),
-~follow_main_loop (false; true: send /Pose4kuka only while /HapticDev/state is MAIN_LOOP, so
-the robot holds its home pose while the haptic station is still HOMING, thesis 6.2.3; the
-workspace status is published on every accepted sample either way), ~max_sample_age (0.1 s).
+(PoseStamped in iiwa_link_0, the sample's stamp, the home tool orientation);
+/kuka/workspace_status (teleop_msgs/WorkspaceStatus) on every sample a rule acted on or whose
+`inside` changed, else at most every ~status_period (its `samples` counts every sample);
+/kuka/workspace_markers (latched MarkerArray: the workspace boundary) and /kuka/target_markers
+(raw and constrained target). A glitch (kuka.sample_filter: non-finite, zero or non-unit
+quaternion, a frame other than sigma7_base, a stamp not after the last accepted one, or more
+than ~max_sample_age old or in the future) is dropped and counted on /kuka/dropped_samples
+(teleop_msgs/SampleDrops) with one throttled warning. A finite target in a forbidden region
+(rule 4) is published on the status (RULE_FORBIDDEN, error) and sends no target; the node stays
+alive but sends no /Pose4kuka until kuka_test, which enters EMERGENCY on that status, has left
+EMERGENCY (/kuka/reset): the thesis shuts the application down instead, which left the robot
+without a supervisor. Params: ~config (kuka_params_rt.yaml), ~ws_center_file (KukaTWS.csv;
+empty: the centre of the configured limits), ~ws_center_source ("file": that file at start;
+"topic": wait for the latched /kuka/ws_center, PoseStamped in iiwa_link_0 [m], and redo setupROS
+on every new one, so that after a camera calibration the mapping's anchor is the one
+kuka_test.py homes to; haptic samples before the first centre are dropped), ~follow_main_loop
+(false; true: send /Pose4kuka only while /HapticDev/state is MAIN_LOOP, so the robot holds its
+home pose while the haptic station is still HOMING, thesis 6.2.3; the workspace status is
+published either way), ~max_sample_age (0.1 s), ~status_period (0.02 s; 0: a status for every
+sample. A status where nothing happened is a 1 kHz stream that its two subscribers paid about 15
+% of a core for, bench_ros_streams.py).
 """
 
 import sys
+import time
+import warnings
 
 import numpy as np
 import rospy
@@ -44,6 +49,20 @@ BASE = "iiwa_link_0"
 HAPTIC_FRAME = "sigma7_base"
 WS_CENTER_SOURCES = ("file", "topic")
 MAX_SAMPLE_AGE = 0.1  # default ~max_sample_age [s] (docs/kuka.md: why not a few ms)
+STATUS_PERIOD = 0.02  # default ~status_period [s]
+
+
+def sync_publisher(topic, cls):
+    """A publisher that writes to its subscribers inside publish() (rospy's queue_size=None).
+
+    A queued rospy publisher hands every message to one thread per subscriber connection and
+    wakes it: at 1 kHz that costs twice the CPU of the write itself (bench_ros_streams.py:
+    139 against 66 us per PoseStamped). The callback that publishes here runs in the
+    subscription's own thread, so a subscriber that stops reading delays only this node's next
+    sample (the subscription keeps the newest, queue_size 1), never the haptic loop."""
+    with warnings.catch_warnings():  # rospy warns that None means synchronous: it is meant
+        warnings.simplefilter("ignore")
+        return rospy.Publisher(topic, cls, queue_size=None, tcp_nodelay=True)
 
 
 def log_teleop(teleop, what):
@@ -67,10 +86,15 @@ def read_params():
     if not isinstance(follow_main_loop, bool):
         raise ConfigError(f"~follow_main_loop = {follow_main_loop!r}: allowed true | false")
     max_sample_age = check_max_sample_age(rospy.get_param("~max_sample_age", MAX_SAMPLE_AGE))
+    status_period = rospy.get_param("~status_period", STATUS_PERIOD)
+    if isinstance(status_period, bool) or not isinstance(status_period, int | float):
+        raise ConfigError(f"~status_period = {status_period!r}: a number in [0, 1] s")
+    if not 0.0 <= status_period <= 1.0:
+        raise ConfigError(f"~status_period = {status_period!r}: allowed range [0, 1] s")
     config = load_config(config_file)
     rospy.loginfo(
         "%s: config %s (%s), ws_center_source %r, ws_center_file %r, follow_main_loop %s, "
-        "max_sample_age %s s",
+        "max_sample_age %s s, status_period %s s",
         rospy.get_name(),
         config_file,
         config,
@@ -78,16 +102,29 @@ def read_params():
         ws_file,
         follow_main_loop,
         max_sample_age,
+        status_period,
     )
-    return config_file, config, source, ws_file, follow_main_loop, max_sample_age
+    return config_file, config, source, ws_file, follow_main_loop, max_sample_age, status_period
 
 
 class Listener:
-    def __init__(self, teleop, config=None, follow_main_loop=False, max_sample_age=MAX_SAMPLE_AGE):
+    def __init__(
+        self,
+        teleop,
+        config=None,
+        follow_main_loop=False,
+        max_sample_age=MAX_SAMPLE_AGE,
+        status_period=STATUS_PERIOD,
+    ):
         """teleop: a kuka.setup_ros.Teleop, or None to wait for /kuka/ws_center (then config
         is the KukaConfig to run setupROS with). follow_main_loop: targets only in MAIN_LOOP.
-        max_sample_age [s]: of the haptic samples' stamps (kuka.sample_filter)."""
+        max_sample_age [s]: of the haptic samples' stamps (kuka.sample_filter).
+        status_period [s]: the longest gap between two statuses where nothing happened."""
         self.teleop = teleop
+        self.status_period = float(status_period)
+        self._samples = 0  # accepted samples (WorkspaceStatus.samples)
+        self._status_sent = (-float("inf"), None)  # (time, inside) of the last status
+        self._orientation = (None, None)  # (teleop, its home tool orientation as a Quaternion)
         self.filter = SampleFilter(max_sample_age, (HAPTIC_FRAME,))
         self.halted = None  # the rule-4 reason while no targets may be sent
         self._robot_emergency = False  # kuka_test was seen in EMERGENCY since the halt
@@ -97,8 +134,8 @@ class Listener:
             rospy.Subscriber("/HapticDev/state", HapticState, self.on_haptic_state, queue_size=1)
         self.config = config
         self.failed = None
-        self.pose_pub = rospy.Publisher("/Pose4kuka", PoseStamped, queue_size=1)
-        self.status_pub = rospy.Publisher("/kuka/workspace_status", WorkspaceStatus, queue_size=1)
+        self.pose_pub = sync_publisher("/Pose4kuka", PoseStamped)  # 1 kHz, as the samples
+        self.status_pub = sync_publisher("/kuka/workspace_status", WorkspaceStatus)
         self.target_pub = rospy.Publisher("/kuka/target_markers", MarkerArray, queue_size=1)
         self.markers_pub = rospy.Publisher(
             "/kuka/workspace_markers", MarkerArray, queue_size=1, latch=True
@@ -186,6 +223,14 @@ class Listener:
             self._drops_published = now
             self.drops_pub.publish(conversions.sample_drops("/HapticDev/pose", f, rospy.Time.now()))
 
+    def home_orientation(self, teleop):
+        """The home tool orientation of this Teleop as a Quaternion, converted once."""
+        owner, quaternion = self._orientation
+        if owner is not teleop:
+            quaternion = conversions.matrix_to_pose(teleop.home.tool_pose).orientation
+            self._orientation = (teleop, quaternion)
+        return quaternion
+
     def on_haptic_pose(self, msg):
         teleop = self.teleop  # one Teleop for the whole sample
         if teleop is None:
@@ -201,8 +246,10 @@ class Listener:
         ):
             self.drop()
             return
+        self._samples += 1
         raw = teleop.mapping.haptic_to_robot(conversions.position(msg.pose.position))
         status = WorkspaceStatus(header=msg.header, raw=conversions.to_point(raw))
+        status.samples = self._samples
         status.header.frame_id = BASE
         try:
             constrained = teleop.workspace.getConstrainedPosition(raw)
@@ -217,13 +264,21 @@ class Listener:
         status.constrained = conversions.to_point(constrained.position)
         status.inside = constrained.inside
         status.rules_applied = constrained.rules
-        T = teleop.home.tool_pose.copy()
-        T[:3, 3] = constrained.position
-        out = PoseStamped(pose=conversions.matrix_to_pose(T))
+        out = PoseStamped()
+        out.pose.position = conversions.to_point(constrained.position)
+        out.pose.orientation = self.home_orientation(teleop)
         out.header.stamp, out.header.frame_id = msg.header.stamp, BASE
         if self.sending and self.halted is None:
             self.pose_pub.publish(out)
-        self.status_pub.publish(status)
+        now = time.monotonic()
+        last_time, last_inside = self._status_sent
+        if (
+            status.rules_applied
+            or status.inside != last_inside
+            or (now - last_time >= self.status_period)
+        ):
+            self._status_sent = (now, status.inside)
+            self.status_pub.publish(status)
         if self.target_pub.get_num_connections():
             stamp = msg.header.stamp
             array = MarkerArray()
@@ -239,13 +294,13 @@ class Listener:
 def main():
     rospy.init_node("listener")
     try:
-        config_file, config, source, ws_file, follow_main_loop, max_age = read_params()
+        config_file, config, source, ws_file, follow_main_loop, max_age, period = read_params()
         if source == "file":
             teleop = load_teleop(config_file, ws_file)
             log_teleop(teleop, f"ws_center_file {ws_file!r}")
-            listener = Listener(teleop, None, follow_main_loop, max_age)
+            listener = Listener(teleop, None, follow_main_loop, max_age, period)
         else:
-            listener = Listener(None, config, follow_main_loop, max_age)
+            listener = Listener(None, config, follow_main_loop, max_age, period)
     except (ConfigError, WsCenterError, SetupError, HomeError, SampleFilterError) as e:
         rospy.logfatal("%s: %s", rospy.get_name(), e)
         sys.exit(1)

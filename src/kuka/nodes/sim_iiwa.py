@@ -10,13 +10,16 @@ application for every client), ~accept_timeout (60 s; 0 = wait for ever), ~servo
 (0.25 s between `startDirectServoJoints`' `done` and the active servo), ~publish_commands (false;
 true: every accepted servo `jp` is published on /sim_iiwa/command, sensor_msgs/JointState,
 header.stamp = its arrival wall time, position = the joints received [rad]: the end point of
-bench/bench_e2e_latency.py), ~state_rate (0 = off; > 0: the simulated robot's true joints on
-/sim_iiwa/joint_states, sensor_msgs/JointState, at this rate [Hz, up to 1000]: the physics of
-the simulated world, e.g. the burr's cut in the drilling experiment; the real robot has no such
-topic, its measured joints are kuka_test's /joint_states). Sets ~bound_port to the port
-actually bound. A bad parameter or a port in use is logged and the node exits with status 1.
-When the simulated application ends or stops answering, the node says so once (and how to
-restart) and keeps running, as the robot controller does.
+bench/bench_e2e_latency.py), ~command_log (false; true: the same commands batched on
+/sim_iiwa/command_log, teleop_msgs/CommandLog, at ~command_log_rate (20 Hz): what the demo's
+latency report reads, about 50 times cheaper than one message per command), ~state_rate (0 =
+off; > 0: the simulated robot's true joints on /sim_iiwa/joint_states, sensor_msgs/JointState,
+at this rate [Hz, up to 1000]: the physics of the simulated world, e.g. the burr's cut in the
+drilling experiment; the real robot has no such topic, its measured joints are kuka_test's
+/joint_states). Sets ~bound_port to the port actually bound. A bad parameter or a port in use
+is logged and the node exits with status 1. When the simulated application ends or stops
+answering, the node says so once (and how to restart) and keeps running, as the robot
+controller does.
 """
 
 import sys
@@ -25,8 +28,10 @@ import numpy as np
 import rospy
 from sensor_msgs.msg import JointState
 
+from kuka.command_log import CommandLogBuffer
 from kuka.robot_model import RobotModelError, load_robot_model
 from kuka.sim_iiwa import DEFAULT_INITIAL_JOINTS_DEG, SimIiwaError, SimIiwaServer
+from teleop_msgs.msg import CommandLog
 
 
 class SimIiwaParamError(ValueError):
@@ -46,14 +51,19 @@ def load_params(get_param):
         "accept_timeout": get_param("~accept_timeout", 60.0),
         "servo_start_delay": get_param("~servo_start_delay", 0.25),
         "publish_commands": get_param("~publish_commands", False),
+        "command_log": get_param("~command_log", False),
+        "command_log_rate": get_param("~command_log_rate", 20.0),
         "state_rate": get_param("~state_rate", 0.0),
     }
-    for key in ("publish_commands", "strict"):
+    for key in ("publish_commands", "command_log", "strict"):
         if not isinstance(params[key], bool):
             raise SimIiwaParamError(f"~{key} = {params[key]!r}: must be true or false")
     for key in ("robot", "flange", "host"):
         if not isinstance(params[key], str) or not params[key]:
             raise SimIiwaParamError(f"~{key} = {params[key]!r}: must be a non-empty string")
+    rate = params["command_log_rate"]
+    if isinstance(rate, bool) or not isinstance(rate, int | float) or not 1 <= rate <= 200:
+        raise SimIiwaParamError(f"~command_log_rate = {rate!r}: allowed range [1, 200] Hz")
     port = params["port"]
     if isinstance(port, bool) or not isinstance(port, int) or not 0 <= port <= 65535:
         raise SimIiwaParamError(f"~port = {port!r}: must be an integer in 0..65535 (0 = any)")
@@ -97,10 +107,17 @@ class SimIiwaNode:
         self.params = load_params(rospy.get_param)
         # ~fault, tests only (added by kuka-core): {nak_after: N} or {drop_after: N}.
         self.server = make_server(self.params, rospy.get_param("~fault", {}) or None)
+        self.names = [f"iiwa_joint_{i + 1}" for i in range(7)]
+        self.command_pub = self.command_log = None
         if self.params["publish_commands"]:
             self.command_pub = rospy.Publisher("/sim_iiwa/command", JointState, queue_size=100)
+        if self.params["command_log"]:
+            self.command_log = CommandLogBuffer(len(self.names))
+            self.command_log_pub = rospy.Publisher(
+                "/sim_iiwa/command_log", CommandLog, queue_size=5
+            )
+        if self.command_pub is not None or self.command_log is not None:
             self.server.on_servo_command = self.on_servo_command
-        self.names = [f"iiwa_joint_{i + 1}" for i in range(7)]
         self.state_pub = None
         if self.params["state_rate"] > 0:
             self.state_pub = rospy.Publisher("/sim_iiwa/joint_states", JointState, queue_size=10)
@@ -111,9 +128,20 @@ class SimIiwaNode:
         self.state_pub.publish(msg)
 
     def on_servo_command(self, q, wall_time):
-        msg = JointState(name=self.names, position=q.tolist())
-        msg.header.stamp = rospy.Time.from_sec(wall_time)
-        self.command_pub.publish(msg)
+        """The server's thread: every accepted servo `jp`, as it arrived."""
+        if self.command_log is not None:
+            self.command_log.add(wall_time, q)
+        if self.command_pub is not None:
+            msg = JointState(name=self.names, position=q.tolist())
+            msg.header.stamp = rospy.Time.from_sec(wall_time)
+            self.command_pub.publish(msg)
+
+    def publish_command_log(self, _event):
+        stamps, positions, dropped = self.command_log.drain()
+        if stamps or dropped:
+            msg = CommandLog(joint_names=self.names, stamps=stamps, positions=positions)
+            msg.header.stamp, msg.dropped = rospy.Time.now(), dropped
+            self.command_log_pub.publish(msg)
 
     def run(self):
         self.server.start()
@@ -121,6 +149,9 @@ class SimIiwaNode:
         host, port = self.params["host"], self.server.port
         rospy.loginfo("sim_iiwa: parameters %s; listening on %s:%d", self.params, host, port)
         rospy.on_shutdown(self.server.stop)
+        if self.command_log is not None:
+            period = rospy.Duration(1.0 / self.params["command_log_rate"])
+            rospy.Timer(period, self.publish_command_log)
         if self.state_pub is not None:
             rospy.Timer(rospy.Duration(1.0 / self.params["state_rate"]), self.publish_state)
         reported, servo_reported = "waiting", ""

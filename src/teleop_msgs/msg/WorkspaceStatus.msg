@@ -1,5 +1,7 @@
 # Workspace enforcement for one haptic sample (listener.py, thesis 6.1.4).
 # Positions are of the tool tip, in iiwa_link_0, metres; the stamp is the haptic sample's.
+# Published for every sample on which a rule acted (or that changed `inside`), and otherwise
+# at most every ~status_period of listener.py (20 ms): `samples` counts every sample.
 
 uint8 RULE_Z=1          # rule 1: projected vertically onto a z limit
 uint8 RULE_SPHERE=2     # rule 2: projected radially onto a sphere limit about joint 2
@@ -12,3 +14,4 @@ geometry_msgs/Point constrained   # target after the constraint (what /Pose4kuka
 bool inside                       # the raw target was already inside the workspace
 uint8 rules_applied               # bitmask of the RULE_* values that acted
 string error                      # non-empty when rule 4 raised; the reason
+uint32 samples                    # haptic samples accepted by listener.py so far, this one included

@@ -42,12 +42,14 @@ def joint_state(buff):
 
 
 def status(buff):
-    """teleop_msgs/WorkspaceStatus bytes -> (rules_applied bitmask, error: bool non-empty)."""
+    """teleop_msgs/WorkspaceStatus bytes -> (rules_applied bitmask, error: bool non-empty,
+    samples: listener.py's count of accepted samples)."""
     _, offset = _header(buff)
     offset += 48 + 1  # raw, constrained (6 float64), inside (uint8)
     try:
         rules = buff[offset]
         (error_len,) = _U32.unpack_from(buff, offset + 1)
+        (samples,) = _U32.unpack_from(buff, offset + 5 + error_len)
     except (IndexError, struct.error) as exc:
         raise RawMessageError(f"not a teleop_msgs/WorkspaceStatus: {exc}") from exc
-    return rules, error_len > 0
+    return rules, error_len > 0, samples

@@ -37,6 +37,7 @@ class TaskReport:
     unmatched: int = 0  # arrivals whose send was never seen
     # bounded, so a stream that stops cannot grow them for ever
     _sent: deque = field(default_factory=lambda: deque(maxlen=5000), repr=False)  # (key, stamp)
+    _first_sample: int | None = field(default=None, repr=False)  # listener count before
     _arrived: deque = field(default_factory=lambda: deque(maxlen=5000), repr=False)  # (key, t)
     _lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
 
@@ -66,8 +67,16 @@ class TaskReport:
         lag = np.abs(np.asarray(commanded, float) - np.asarray(measured, float))
         self.joint_lags.append(float(lag.max()))
 
-    def add_target(self, rules_applied, error):
-        self.targets += 1
+    def add_target(self, rules_applied, error, samples=None):
+        """A /kuka/workspace_status. listener.py publishes every sample a rule acted on but
+        only some of the others; `samples` (its running count of accepted samples) makes the
+        number of targets exact all the same. None: count this message as one target."""
+        if samples is None:
+            self.targets += 1
+        else:
+            if self._first_sample is None:
+                self._first_sample = samples - 1
+            self.targets = max(self.targets, samples - self._first_sample)
         self.forbidden += bool(error)
         self.constrained += bool(rules_applied) and not error
 

@@ -37,10 +37,10 @@ def test_joint_state_without_names():
     ("rules", "error"), [(0, ""), (WorkspaceStatus.RULE_SPHERE | 1, ""), (8, "behind the base")]
 )
 def test_workspace_status_rules_and_error(rules, error):
-    msg = WorkspaceStatus(rules_applied=rules, error=error, inside=not rules)
+    msg = WorkspaceStatus(rules_applied=rules, error=error, inside=not rules, samples=70001)
     msg.header.frame_id = "iiwa_link_0"
     msg.raw.x, msg.constrained.z = 0.5, 0.1
-    assert status(serialised(msg)) == (rules, bool(error))
+    assert status(serialised(msg)) == (rules, bool(error), 70001)
 
 
 def test_truncated_bytes_raise():

@@ -33,6 +33,16 @@ def test_violations_count_outside_samples_and_refused_targets():
     assert (f["violations"], f["constrained"], f["targets"]) == (2, 1, 3)
 
 
+def test_targets_are_counted_from_the_listeners_sample_count():
+    """listener.py skips most statuses where no rule acted: its count fills the gaps."""
+    r = TaskReport(TRUTH, depth=0.008, inside=inside)
+    r.add_target(rules_applied=0, error="", samples=101)  # the first one the report sees
+    r.add_target(rules_applied=1, error="", samples=102)
+    r.add_target(rules_applied=0, error="", samples=120)  # 17 unpublished in between
+    f = r.figures()
+    assert (f["targets"], f["constrained"]) == (20, 1)
+
+
 def test_unmeasured_figures_say_so():
     r = TaskReport(TRUTH, depth=0.008, inside=inside)
     assert r.figures()["calibration_error"] is None

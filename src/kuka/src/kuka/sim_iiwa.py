@@ -299,6 +299,7 @@ class SimIiwaServer(KstMainThread):
             self._servo_flag = False
             if self._mode == "servo":
                 self._mode = "idle"
+            self._cond.notify_all()  # the servo thread ends now, not at its next wake-up
 
     def values_reply(self, values):
         return "".join(java_double_to_string(v) + "_" for v in values)

@@ -23,6 +23,11 @@ from kuka.kst_client import N_JOINTS
 from kuka.servo_law import SERVO_CYCLE, servo_step
 
 MAX_CATCH_UP = 200  # servo cycles applied at once at most (a longer stall is lost time)
+# The servo thread's wake-up period [s]. The law runs in exact 1 ms cycles whenever anything
+# reads the joints or stores a target (_advance_servo), so this thread only keeps an idle
+# servo current and ends it on a refused destination: waking it every 1 ms cost sim_iiwa
+# about a tenth of a core in thread switches (bench_cpu_budget.py) and changed no joint value.
+SERVO_WAKE = 0.005
 
 
 class _CommandError(Exception):
@@ -103,9 +108,9 @@ class KstMainThread:
                     self._jpos = self._joints.copy()
                 self._servo_active = True
                 self._servo_t0, self._servo_cycles = time.monotonic(), 0
-            while not self._stop.is_set():
-                time.sleep(1.0 / self.rate)
-                with self._cond:
+            with self._cond:  # woken at once by stop_servo; wait() releases the lock
+                while not self._stop.is_set():
+                    self._cond.wait(max(1.0 / self.rate, SERVO_WAKE))
                     if not self._servo_flag or not self._advance_servo():
                         return
         finally:

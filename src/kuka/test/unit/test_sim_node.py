@@ -32,6 +32,8 @@ def test_defaults():
         "accept_timeout": 60.0,
         "servo_start_delay": 0.25,
         "publish_commands": False,
+        "command_log": False,
+        "command_log_rate": 20.0,
         "state_rate": 0.0,  # no true-joint stream unless asked (the real robot has none)
     }
 
@@ -68,6 +70,8 @@ def test_server_is_built_from_the_parameters():
         ({"initial_joints": [0, 30, 0, -60, 0, 60, "x"]}, "~initial_joints"),
         ({"rate": "fast"}, "~rate"),
         ({"publish_commands": "yes"}, "~publish_commands"),
+        ({"command_log": 1}, "~command_log"),
+        ({"command_log_rate": 0.5}, "~command_log_rate"),
         ({"strict": "yes"}, "~strict"),
         ({"accept_timeout": "long"}, "~accept_timeout"),
     ],
