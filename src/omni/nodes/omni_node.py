@@ -262,6 +262,7 @@ class OmniNode:
             rospy.logfatal("omni: haptic loop stopped: %s", self.loop.error)
             rospy.signal_shutdown("haptic loop stopped")
             return
+        self.loop.keep_others_realtime()
         s, st = self.loop.sample, self.loop.stats.snapshot()
         if s is None:
             return

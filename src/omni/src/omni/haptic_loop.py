@@ -76,15 +76,27 @@ class LoopStatistics:
         }
 
 
-def realtime_threads(priority):
-    """Every thread of this process to SCHED_FIFO ``priority``; returns a note for the log."""
-    tids = [int(t) for t in os.listdir("/proc/self/task")]
-    try:
-        for tid in tids:
+def realtime_threads(priority, skip=()):
+    """Every thread of this process but ``skip`` (tids) that is not yet SCHED_FIFO to SCHED_FIFO
+    ``priority``; returns (number of threads changed, None or the refusal's note). A thread
+    that ended meanwhile is passed over."""
+    changed = 0
+    for tid in (int(t) for t in os.listdir("/proc/self/task")):
+        if tid in skip:
+            continue
+        try:
+            if os.sched_getscheduler(tid) == os.SCHED_FIFO:
+                continue
             os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority))
-    except (OSError, AttributeError) as exc:
-        return f"other threads at normal priority (SCHED_FIFO {priority} refused: {exc})"
-    return f"{len(tids)} other threads at SCHED_FIFO priority {priority}"
+            changed += 1
+        except ProcessLookupError:
+            continue
+        except (OSError, AttributeError) as exc:
+            return (
+                changed,
+                f"other threads at normal priority (SCHED_FIFO {priority} refused: {exc})",
+            )
+    return changed, None
 
 
 class HapticSample:
@@ -137,8 +149,25 @@ class HapticLoop:
         gc.collect()
         gc.freeze()
         if self.others_priority > 0:
-            self.others_note = realtime_threads(self.others_priority)
+            changed, refused = realtime_threads(self.others_priority)
+            self.others_note = refused or (
+                f"{changed} other threads at SCHED_FIFO priority {self.others_priority}"
+            )
         self._thread.start()
+
+    def keep_others_realtime(self):
+        """Threads started since (rospy starts one per new connection, some from threads that
+        were not yet real-time, which start them at normal priority) to ``others_priority``:
+        a normal-priority thread that holds the GIL when the kernel preempts it stalls the
+        haptic thread. Call it now and then (omni_node: with every /HapticDev/state); returns
+        the number of threads changed."""
+        if self.others_priority <= 0 or self.others_note.startswith("other threads at normal"):
+            return 0
+        skip = (self._thread.native_id,) if self._thread.native_id is not None else ()
+        changed, refused = realtime_threads(self.others_priority, skip)
+        if refused:
+            self.others_note = refused
+        return changed
 
     def stop(self, timeout=1.0):
         self._stop.set()

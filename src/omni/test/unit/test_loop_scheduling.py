@@ -57,3 +57,28 @@ def test_other_threads_are_raised_or_the_refusal_is_reported():
             with contextlib.suppress(OSError):
                 os.sched_setscheduler(int(tid), os.SCHED_OTHER, os.sched_param(0))
     assert haptic.stats.steps > 0
+
+
+def test_threads_started_later_at_normal_priority_are_raised_too():
+    """rospy starts a thread per new connection, sometimes from a thread not yet real-time."""
+    haptic = loop(priority=10, others_priority=5)
+    haptic.start()
+    idle = threading.Event()
+    try:
+        time.sleep(0.05)
+        if "refused" in haptic.others_note:
+            pytest.skip(f"SCHED_FIFO is not allowed here: {haptic.others_note}")
+        late = threading.Thread(target=idle.wait, daemon=True)
+        late.start()
+        os.sched_setscheduler(late.native_id, os.SCHED_OTHER, os.sched_param(0))  # as rospy's
+        assert haptic.keep_others_realtime() >= 1
+        assert os.sched_getscheduler(late.native_id) == os.SCHED_FIFO
+        assert os.sched_getparam(late.native_id).sched_priority == 5
+        assert os.sched_getparam(haptic._thread.native_id).sched_priority == 10  # untouched
+        assert haptic.keep_others_realtime() == 0  # nothing left to change
+    finally:
+        haptic.stop()
+        idle.set()
+        for tid in os.listdir("/proc/self/task"):  # leave the test process as it was
+            with contextlib.suppress(OSError):
+                os.sched_setscheduler(int(tid), os.SCHED_OTHER, os.sched_param(0))
