@@ -85,15 +85,32 @@ def machine_busy():
     return sum(v) - idle, sum(v)
 
 
+#: listener.py's line when the haptic station enters MAIN_LOOP: teleoperation begins.
+TELEOP_MARK = "haptic MAIN_LOOP: targets on"
+
+
+def teleop_started(log):
+    try:
+        return TELEOP_MARK in log.read_text(errors="replace")
+    except OSError:
+        return False
+
+
 def run(demo_args, period=0.25):
-    """Run the demo; returns (wall s, {node: cpu s}, machine busy share, exit status)."""
+    """Run the demo; returns (wall s, {node: cpu s}, machine busy share, exit status,
+    (wall s, cpu s) of the teleoperation alone: from MAIN_LOOP to the end, or None)."""
+    log = ROOT / "build" / "demo" / "roslaunch.log"
+    log.unlink(missing_ok=True)
     proc = subprocess.Popen(
         ["scripts/demo.sh", *demo_args], cwd=ROOT, start_new_session=True, text=True
     )
     cpu, names = {}, {}
     busy0, total0 = machine_busy()
     t0 = time.monotonic()
+    teleop = None  # (time, CPU seconds of all processes) when teleoperation began
     while proc.poll() is None:
+        if teleop is None and teleop_started(log):
+            teleop = (time.monotonic(), sum(cpu.values()))
         for pid in descendants(proc.pid):
             st = read_stat(pid)
             if st is None:
@@ -104,12 +121,15 @@ def run(demo_args, period=0.25):
             cpu[pid] = st[1]
         time.sleep(period)
     wall = time.monotonic() - t0
+    phase = None
+    if teleop is not None:
+        phase = (time.monotonic() - teleop[0], sum(cpu.values()) - teleop[1])
     busy1, total1 = machine_busy()
     per_node = {}
     for pid, seconds in cpu.items():
         name = names.get(pid, "?")
         per_node[name] = per_node.get(name, 0.0) + seconds
-    return wall, per_node, (busy1 - busy0) / max(total1 - total0, 1), proc.returncode
+    return wall, per_node, (busy1 - busy0) / max(total1 - total0, 1), proc.returncode, phase
 
 
 #: The thesis's four test configurations (chapter 7): camera calibration and haptic feedback.
@@ -135,7 +155,7 @@ def measure(name, demo_args):
     report = ROOT / "build" / "demo" / "report.txt"
     report.unlink(missing_ok=True)
     load_before = os.getloadavg()[0]
-    wall, per_node, machine, status = run(demo_args)
+    wall, per_node, machine, status, phase = run(demo_args)
     text = report.read_text() if report.exists() else ""
     return {
         "name": name,
@@ -146,10 +166,18 @@ def measure(name, demo_args):
         "status": status,
         "load": (load_before, os.getloadavg()[0]),
         "share": sum(per_node.values()) / (wall * os.cpu_count()),
+        "teleop": None if phase is None else phase[1] / (phase[0] * os.cpu_count()),
+        "teleop_wall": None if phase is None else phase[0],
         "latency": report_value(text, "end-to-end latency"),
         "loop_rate": report_value(text, "haptic loop rate"),
         "report": text.rstrip(),
     }
+
+
+def teleop_cell(r):
+    if r["teleop"] is None:
+        return "-"
+    return f"{r['teleop'] * 100:.1f} ({r['teleop_wall']:.1f})"
 
 
 def section(runs, cores):
@@ -161,18 +189,21 @@ def section(runs, cores):
         "`scripts/demo.sh` (full_system.launch in simulation, simulated operator, its own master) "
         f"in each configuration, {cores} cores; CPU seconds per process from /proc (utime + "
         "stime, sampled every 0.25 s, each process's last sample), attributed to its ROS node. "
-        "Share = all CPU seconds / (wall seconds x cores) from start to the report. Latency: "
+        "Share = all CPU seconds / (wall seconds x cores) from start to the report; "
+        "teleoperation share: the same from listener.py's 'haptic MAIN_LOOP' line to the "
+        "report (start-up, calibration and homing left out). Latency: "
         "the report's own figure (haptic stamp -> arrival of the joint command at the simulated "
         "server, commands matched by their joints, see experiments/task_report.py).",
         "",
-        "| configuration | launch arguments | wall [s] | system share [%] | latency p50 / p99 "
-        "| haptic loop | load avg before / after | machine busy [%] | exit |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| configuration | launch arguments | wall [s] | system share [%] | teleoperation "
+        "share [%] (its wall [s]) | latency p50 / p99 | haptic loop | load avg before / after "
+        "| machine busy [%] | exit |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in runs:
         lines.append(
             f"| {r['name']} | `{' '.join(r['args'])}` | {r['wall']:.1f} | "
-            f"{r['share'] * 100:.1f} | {r['latency']} | {r['loop_rate']} | "
+            f"{r['share'] * 100:.1f} | {teleop_cell(r)} | {r['latency']} | {r['loop_rate']} | "
             f"{r['load'][0]:.2f} / {r['load'][1]:.2f} | {r['machine'] * 100:.0f} | {r['status']} |"
         )
     names = sorted(
