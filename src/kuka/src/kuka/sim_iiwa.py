@@ -93,6 +93,10 @@ class SimIiwaServer(KstMainThread):
         self.strict, self.accept_timeout = bool(strict), accept_timeout
         self.servo_start_delay, self.rate, self.fault = float(servo_start_delay), rate, fault
         self._cond = threading.Condition()
+        # Wakes the servo thread at once when the servo must end (its own event: the condition
+        # is notified for every command line, and waking the servo thread 1000 times a second
+        # for nothing was most of its cost).
+        self._servo_wake = threading.Event()
         self._stop = threading.Event()
         self._joints = q0.copy()
         self._reset_application()
@@ -187,6 +191,7 @@ class SimIiwaServer(KstMainThread):
     def stop(self):
         """Stop the threads and close the sockets; idempotent."""
         self._stop.set()
+        self._servo_wake.set()
         with self._cond:
             self._cond.notify_all()
         for t in self._threads:
@@ -213,6 +218,7 @@ class SimIiwaServer(KstMainThread):
         with self._cond:
             self.app_state, self.end_reason = "terminated", reason
             self._servo_flag = False
+            self._servo_wake.set()
             if self._mode == "servo":
                 self._mode = "idle"
             self._cond.notify_all()
@@ -262,6 +268,7 @@ class SimIiwaServer(KstMainThread):
         """strict=False: as if the operator restarted the application on the smartPAD."""
         with self._cond:
             self._servo_flag = False
+            self._servo_wake.set()
             self._cond.notify_all()
             while self._mode != "idle" and not self._stop.is_set():
                 self._cond.wait(0.05)
@@ -297,9 +304,9 @@ class SimIiwaServer(KstMainThread):
         the real loop ends within its 1 ms cycle)."""
         with self._cond:
             self._servo_flag = False
+            self._servo_wake.set()
             if self._mode == "servo":
                 self._mode = "idle"
-            self._cond.notify_all()  # the servo thread ends now, not at its next wake-up
 
     def values_reply(self, values):
         return "".join(java_double_to_string(v) + "_" for v in values)

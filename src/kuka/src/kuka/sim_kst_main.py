@@ -99,6 +99,7 @@ class KstMainThread:
     def _run_servo(self):
         with self._cond:
             self._mode, self._servo_flag = "servo", True
+            self._servo_wake.clear()
         try:
             self._reply("done")  # before the servo is active, as the real server
             active_at = time.monotonic() + self.servo_start_delay
@@ -108,9 +109,9 @@ class KstMainThread:
                     self._jpos = self._joints.copy()
                 self._servo_active = True
                 self._servo_t0, self._servo_cycles = time.monotonic(), 0
-            with self._cond:  # woken at once by stop_servo; wait() releases the lock
-                while not self._stop.is_set():
-                    self._cond.wait(max(1.0 / self.rate, SERVO_WAKE))
+            while not self._stop.is_set():  # woken at once when the servo must end
+                self._servo_wake.wait(max(1.0 / self.rate, SERVO_WAKE))
+                with self._cond:
                     if not self._servo_flag or not self._advance_servo():
                         return
         finally:
@@ -137,6 +138,7 @@ class KstMainThread:
         if not self.model.within_limits(q):  # a refused destination: the servo ends
             self.servo_end_reason = "a servo destination beyond a joint limit"
             self._servo_flag = False
+            self._servo_wake.set()
             return False
         self._joints = q
         return True
