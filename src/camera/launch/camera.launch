@@ -14,7 +14,7 @@
   <arg name="noise_std" default="2.0" doc="sim pixel noise [grey levels], 0..50"/>
   <arg name="blur_sigma" default="0.5" doc="sim Gaussian blur [px], 0..10"/>
   <arg name="continuous" default="false" doc="RGB_reader: publish /camera/relative_pose every ~frames frames (else on /camera/calibrate)"/>
-  <arg name="marker_idle_rate" default="2.0" doc="RGB_reader: frames a second detected between calibrations (every frame while one averages), 0..1000; 0: none"/>
+  <arg name="marker_idle_rate" default="0.5" doc="RGB_reader: frames a second detected between calibrations (every frame while one averages), 0..1000; 0: none"/>
   <arg name="calibrate_at_start" default="true" doc="computation.py calls /camera/calibrate at start (camera mode); false when something else (kuka_test.py at the calibration pose) calls it"/>
   <arg name="cloud_folder" default="" doc="PointCloud_reader .ply folder; empty: $ROS_HOME/clouds"/>
   <arg name="block_model" default="$(find camera)/config/block_model.yaml" doc="the work block's CAD solid [mm] (sim depth rendering, markerless registration)"/>

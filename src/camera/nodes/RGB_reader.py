@@ -6,9 +6,13 @@ for any ROS camera driver. Publishes /camera/markers (teleop_msgs/MarkerPoseArra
 <camera frame> -> marker_<id>, /camera/rgb/debug_image, and /camera/relative_pose (qr_cut in
 qr_divot, mean of ~frames frames, latched) on /camera/calibrate or continuously (~continuous).
 Detection runs on every frame while a relative pose is being averaged (a calibration, or
-~continuous); between calibrations at most ~idle_rate frames a second are detected (2 Hz: the
-markers' tf and rviz stay alive; 0: none), because the detector on a 1600 x 1200 frame is most
-of this node's CPU and nothing needs every frame then (bench/bench_cpu_budget.py).
+~continuous); between calibrations at most ~idle_rate frames a second are detected (0.5 Hz:
+the markers' tf and rviz stay alive; 0: none). The node holds its image subscription only
+while it needs the stream (averaging, ~continuous, or someone watching the debug image) and
+otherwise subscribes for one frame every 1 / ~idle_rate s, and it drops camera_info once it
+has the intrinsics: a 1600 x 1200 rgb8 stream is 86 MB/s to receive at 15 Hz, and a camera
+driver that renders only for subscribers (the simulated one) then renders nothing
+(bench/bench_cpu_budget.py: the two were a quarter of the machine).
 """
 
 import sys
@@ -28,6 +32,8 @@ from camera.relative_pose import RelativePoseAverager, RelativePoseError
 from teleop_msgs.msg import MarkerPose, MarkerPoseArray
 from teleop_msgs.srv import Calibrate, CalibrateResponse
 
+STREAM_CHECK = 0.05  # s, how often the node decides whether it needs the image stream
+
 
 class ReaderError(RuntimeError):
     """A parameter out of range."""
@@ -42,7 +48,7 @@ def read_params():
         "publish_debug": bool(rospy.get_param("~publish_debug", True)),
         "max_relative_z": float(rospy.get_param("~max_relative_z", 0.005)),
         "divot_frame": rospy.get_param("~divot_frame", "qr_divot"),
-        "idle_rate": rospy.get_param("~idle_rate", 2.0),
+        "idle_rate": rospy.get_param("~idle_rate", 0.5),
     }
     rate = p["idle_rate"]
     if isinstance(rate, bool) or not isinstance(rate, int | float) or not 0.0 <= rate <= 1000.0:
@@ -70,19 +76,42 @@ class RGBReader:
         self.rel_pub = rospy.Publisher(
             "/camera/relative_pose", PoseStamped, queue_size=1, latch=True
         )
-        rospy.Subscriber("camera_info", CameraInfo, self.on_info, queue_size=1)
-        rospy.Subscriber("image", Image, self.on_image, queue_size=1, buff_size=2**25)
+        self.info_sub = rospy.Subscriber("camera_info", CameraInfo, self.on_info, queue_size=1)
+        self.image_sub = None  # held only while needed (see manage_stream)
         rospy.Service("/camera/calibrate", Calibrate, self.on_calibrate)
         if p["continuous"]:
             self.averager = RelativePoseAverager(
                 self.markers.divot_id, self.markers.work_id, p["frames"]
             )
+        rospy.Timer(rospy.Duration(STREAM_CHECK), self.manage_stream)
 
     def on_info(self, msg):
         if self.detector is None:
             K, D = conversions.camera_info_to_numpy(msg)
             self.detector = MarkerDetector(self.markers, K, D if len(D) else None)
             rospy.loginfo(f"RGB_reader: intrinsics from {msg.header.frame_id}: K = {K.tolist()}")
+            threading.Thread(target=self.info_sub.unregister, daemon=True).start()
+
+    def needs_image(self, now):
+        """Subscribe to the image now? While averaging, ~continuous, watched, or a frame due."""
+        with self.lock:
+            if self.averager is not None and not self.averager.done:
+                return True
+        if self.p["continuous"] or self.debug_pub.get_num_connections() > 0:
+            return True
+        rate = self.p["idle_rate"]
+        return rate > 0 and now - self._last_idle >= 1.0 / rate
+
+    def manage_stream(self, _event=None):
+        """Timer: hold the image subscription exactly while needs_image()."""
+        need = self.detector is not None and self.needs_image(rospy.get_time())
+        if need and self.image_sub is None:
+            self.image_sub = rospy.Subscriber(
+                "image", Image, self.on_image, queue_size=1, buff_size=2**25
+            )
+        elif not need and self.image_sub is not None:
+            sub, self.image_sub = self.image_sub, None
+            sub.unregister()
 
     def wanted(self, now):
         """Detect this frame? Always while averaging, else at most ~idle_rate per second."""
