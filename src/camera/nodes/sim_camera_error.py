@@ -7,7 +7,8 @@ world's detection bias (camera.detection_bias: the yaw bias R_axis corrects, a r
 that grows with the markers' viewing angle in the latest /camera/markers, and a fresh noise per
 calibration). A world without a ``camera`` section passes the pose through unchanged.
 
-Params: ~sim_world, ~markers_config (the camera package's files), ~seed (noise).
+Params: ~sim_world, ~markers_config (the camera package's files), ~seed (the noise's seed: an
+int >= 0 or a list of them, as numpy's default_rng takes).
 """
 
 import sys
@@ -52,13 +53,23 @@ class SimCameraError:
         )
 
 
+def read_seed(value):
+    """~seed: an int >= 0 or a non-empty list of them."""
+    items = value if isinstance(value, list) else [value]
+    if not items or not all(
+        isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in items
+    ):
+        raise ValueError(f"~seed = {value!r}: an int >= 0 or a list of them")
+    return items if isinstance(value, list) else value
+
+
 def main():
     rospy.init_node("sim_camera_error")
     try:
         markers = MarkerConfig.load(rospy.get_param("~markers_config"))
         world = SimWorld.load(rospy.get_param("~sim_world"), markers)
-        seed = int(rospy.get_param("~seed", 0))
-        rospy.loginfo("sim_camera_error: %s, seed %d", world.detection, seed)
+        seed = read_seed(rospy.get_param("~seed", 0))
+        rospy.loginfo("sim_camera_error: %s, seed %s", world.detection, seed)
         SimCameraError(world, markers, seed)
     except (SimWorldError, MarkerConfigError, KeyError, ValueError) as e:
         rospy.logfatal(f"sim_camera_error: {e}")

@@ -23,6 +23,9 @@
     <arg name="sim_world" value="$(arg sim_world)"/>
   </include>
   <param name="kuka_test/publish_rate" value="$(arg joint_states_rate)"/>
+  <!-- the camera's detection-bias noise of this trial, the stream the lockstep engine draws
+       (experiments.calibration_sim.camera_error_seed) -->
+  <rosparam param="sim_camera_error/seed" subst_value="true">[$(arg seed), 3]</rosparam>
 
   <!-- The burr cuts where the robot is: the simulated robot's true joints at 500 Hz (kuka_test
        measures them only every 10 servo steps, whose capsules would cut across the hand's

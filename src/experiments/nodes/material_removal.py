@@ -5,20 +5,27 @@ Subscribes /joint_states (sensor_msgs/JointState, iiwa_joint_1..7: the robot's m
 joints), carves the block through the kinematics (experiments.removal.ToolPathRemoval, block
 frame qr_cut of the simulated world), and records the trial's figures: /kuka/workspace_status
 (teleop_msgs/WorkspaceStatus: targets a rule moved), /HapticDev/force (WrenchStamped: the
-largest force on the handle) and /sim_operator/phase (std_msgs/String). When the phase is DONE
-it writes ~out_dir/surface.npz (the drilled height field, m), trajectory.npz and result.yaml,
-then keeps running (the runner ends the launch).
+largest force on the handle) and /sim_operator/phase (std_msgs/String). The subscriber only
+queues the samples (none is dropped); a thread at lower priority (~carve_nice) carves them in
+order, so the measurement does not slow the loops it measures. Once a sample stamped at or after
+the operator's DONE is carved it writes ~out_dir/surface.npz (the drilled height field, m),
+trajectory.npz (each sample's phase at its stamp) and result.yaml (with the largest gap between
+carved samples and the carving's lag behind their stamps), then keeps running (the runner ends
+the launch).
 
 Params: ~kuka_config (kuka_params_rt.yaml: robot, flange, tool length, burr diameter),
 ~sim_world, ~markers_config, ~cad_config, ~kuka_t_qr (the camera package's files; default the
 shipped ones), ~out_dir (required), ~joint_states_topic (/joint_states: the measured joints;
 kuka_test measures them every 10 servo commands, so a robot driver publishing every servo
-cycle's joints can be named here).
+cycle's joints can be named here), ~carve_nice (the carving thread's nice, [0, 19], 10).
 """
 
+import os
 import sys
 import threading
 import time
+from bisect import bisect_right
+from collections import deque
 from pathlib import Path
 
 import numpy as np
@@ -48,7 +55,10 @@ def read_params():
         "kuka_t_qr": rospy.get_param("~kuka_t_qr", str(default.kuka_t_qr)),
         "out_dir": rospy.get_param("~out_dir"),
         "joint_states_topic": rospy.get_param("~joint_states_topic", "/joint_states"),
+        "carve_nice": int(rospy.get_param("~carve_nice", 10)),
     }
+    if not 0 <= p["carve_nice"] <= 19:
+        raise ValueError(f"~carve_nice = {p['carve_nice']}: allowed range [0, 19]")
     for key in ("kuka_config", "sim_world", "markers_config", "cad_config", "kuka_t_qr"):
         if not Path(p[key]).is_file():
             raise ConfigError(f"~{key} = {p[key]!r}: not a file")
@@ -77,16 +87,21 @@ class MaterialRemovalNode:
             world.target_in_block[:2],
             record_every=1,
         )
-        self.lock = threading.Lock()
-        self.times, self.phases = [], []
+        self.pending = deque()  # (stamp [s], joints (7,)) received, not yet carved
+        self.done_at = None  # ROS time [s] of the operator's DONE
+        self.times = []  # stamps of the carved joint samples [s]
+        self.lags = []  # s from a sample's stamp to its carving here
+        self.phase_changes = [(-np.inf, "WAITING")]  # (receipt time [s], phase)
         self.phase, self.violations, self.max_force = "WAITING", 0, 0.0
         self.start = None
         self.written = False
         self.update_cost = []  # s per /joint_states message
-        rospy.Subscriber(p["joint_states_topic"], JointState, self.on_joints, queue_size=100)
+        # the callback only queues (never drops a sample); a thread of lower priority carves
+        rospy.Subscriber(p["joint_states_topic"], JointState, self.on_joints, queue_size=10000)
         rospy.Subscriber("/kuka/workspace_status", WorkspaceStatus, self.on_status, queue_size=100)
         rospy.Subscriber("/HapticDev/force", WrenchStamped, self.on_force, queue_size=10)
         rospy.Subscriber("/sim_operator/phase", String, self.on_phase, queue_size=10)
+        threading.Thread(target=self.carve, daemon=True).start()
 
     def on_joints(self, msg):
         try:
@@ -94,14 +109,28 @@ class MaterialRemovalNode:
         except ConversionError as e:
             rospy.logwarn_throttle(5.0, "material_removal: %s", e)
             return
-        t0 = time.perf_counter()
-        with self.lock:
-            if self.written:
-                return
+        self.pending.append((msg.header.stamp.to_sec(), q))
+
+    def carve(self):
+        """Carve the queued samples in stamp order; write the trial once a sample stamped at
+        or after the operator's DONE is carved (every sample of the task is then in)."""
+        try:  # below the system's loops: the measurement must not slow what it measures
+            os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), self.p["carve_nice"])
+        except OSError as e:
+            rospy.logwarn("material_removal: carving at normal priority: %s", e)
+        while not rospy.is_shutdown() and not self.written:
+            try:
+                stamp, q = self.pending.popleft()
+            except IndexError:
+                time.sleep(0.005)
+                continue
+            t0 = time.perf_counter()
             self.removal.add_joints(q)
-            self.times.append(msg.header.stamp.to_sec())
-            self.phases.append(self.phase)
-        self.update_cost.append(time.perf_counter() - t0)
+            self.times.append(stamp)
+            self.lags.append(rospy.get_time() - stamp)
+            self.update_cost.append(time.perf_counter() - t0)
+            if self.done_at is not None and stamp >= self.done_at:
+                self.write()
 
     def on_status(self, msg):
         if self.phase not in ("WAITING", "PRESS_BUTTON") and not msg.inside:
@@ -112,21 +141,22 @@ class MaterialRemovalNode:
 
     def on_phase(self, msg):
         self.phase = msg.data
+        self.phase_changes.append((rospy.get_time(), msg.data))
         if self.start is None and msg.data not in ("WAITING", "PRESS_BUTTON"):
             self.start = rospy.get_time()
-        if msg.data == "DONE":
-            self.write()
+        if msg.data == "DONE" and self.done_at is None:
+            self.done_at = rospy.get_time()
 
     def write(self):
-        with self.lock:
-            if self.written:
-                return
-            self.written = True
-            block = self.removal.block
-            block.flush()
+        self.written = True
+        block = self.removal.block
+        block.flush()
         out = Path(self.p["out_dir"])
         block.save(out / "surface.npz")
-        phase = [PHASES.index(x) if x in PHASES else -1 for x in self.phases]
+        # each sample's phase at its stamp (not when it was carved: the node may lag behind)
+        starts = [c[0] for c in self.phase_changes]
+        names = [self.phase_changes[bisect_right(starts, t) - 1][1] for t in self.times]
+        phase = [PHASES.index(x) if x in PHASES else -1 for x in names]
         np.savez_compressed(
             out / "trajectory.npz",
             t=np.asarray(self.times),
@@ -134,10 +164,15 @@ class MaterialRemovalNode:
             phase=np.asarray(phase),
         )
         result = {
-            "duration_s": float(rospy.get_time() - (self.start or rospy.get_time())),
+            "duration_s": float(self.done_at - (self.start or self.done_at)),
             "workspace_violations": int(self.violations),
             "max_force_n": float(self.max_force),
             "joint_samples": int(self.removal.samples),
+            "joint_gap_max_ms": float(np.max(np.diff(self.times)) * 1e3)
+            if len(self.times) > 1
+            else 0.0,
+            "carve_lag_p50_ms": float(np.median(self.lags) * 1e3) if self.lags else 0.0,
+            "carve_lag_max_ms": float(np.max(self.lags) * 1e3) if self.lags else 0.0,
             "update_cost_mean_us": float(np.mean(self.update_cost) * 1e6)
             if self.update_cost
             else 0.0,

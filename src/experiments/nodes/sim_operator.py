@@ -90,7 +90,8 @@ class SimOperatorNode:
         self.state = msg
 
     def seen_tip(self):
-        """The robot's measured tool tip (3,) in iiwa_link_0 [m] from tf, None when unknown."""
+        """(the robot's measured tool tip (3,) in iiwa_link_0 [m] from tf, its stamp
+        (rospy.Time): when the joints were measured), (None, None) when unknown."""
         try:
             msg = self.tf_buffer.lookup_transform("iiwa_link_0", "tool_tip", rospy.Time(0))
         except (
@@ -98,9 +99,9 @@ class SimOperatorNode:
             tf2_ros.ExtrapolationException,
             tf2_ros.ConnectivityException,
         ):
-            return None
+            return None, None
         t = msg.transform.translation
-        return np.array([t.x, t.y, t.z])
+        return np.array([t.x, t.y, t.z]), msg.header.stamp
 
     def _wait(self, what, predicate, timeout=600.0):
         deadline = rospy.Time.now() + rospy.Duration(timeout)
@@ -152,11 +153,23 @@ class SimOperatorNode:
             if op.phase(t) != phase:
                 phase = op.phase(t)
                 self._publish_phase(phase)
-            target = mapping.robot_to_haptic(op.target(t, self.seen_tip()))
+            # the tool tip with the time it was measured: the operator sees the frame taken
+            # then (its own visual delay), not the tf pipeline's delay on top
+            tip, stamp = self.seen_tip()
+            seen_time = None if stamp is None else (stamp - start).to_sec()
+            target = mapping.robot_to_haptic(op.target(t, tip, seen_time))
             hand.header.stamp = rospy.Time.now()
             hand.pose.position.x, hand.pose.position.y, hand.pose.position.z = target
             self.hand_pub.publish(hand)
             if phase == "DONE":
+                rospy.loginfo(
+                    "sim_operator: %d corrective moves (t s, seen x y mm, to x y mm): %s",
+                    len(op.moves),
+                    [
+                        (round(t, 3), *np.round(np.r_[a, b] * 1e3, 3).tolist())
+                        for t, a, b in op.moves
+                    ],
+                )
                 break
             period.sleep()
         rospy.spin()  # keep the latched DONE and the last hand target for the report

@@ -72,6 +72,12 @@ def draw_trial_world(seed, directory=None):
     return world
 
 
+def camera_error_seed(seed):
+    """The seed of a trial's detection-bias noise (sim_camera_error.py ~seed): its own stream,
+    so that both engines draw the same camera error whatever else they draw."""
+    return [int(seed), 3]
+
+
 class SimWorldModel:
     """The simulated world of a trial and its calibration; ``world``: a sim-world mapping (a
     trial's draw), or None for the file ``files.sim_world``."""
@@ -101,9 +107,11 @@ class SimWorldModel:
         """(3,) m: the target hole's mouth in qr_cut (CAD's T_CUT^WS)."""
         return self.cad.cut_to_ws_mm / 1000.0
 
-    def calibrate(self, camera, teleop=None, frames=10, rng=None):
+    def calibrate(self, camera, teleop=None, frames=10, rng=None, bias_rng=None):
         """Calibration in camera mode (teleop: the provisional kuka.setup_ros.Teleop, for the
-        calibration pose) or CAD mode. Raises the camera and kuka libraries' errors."""
+        calibration pose) or CAD mode; ``rng`` draws the pixel noise, ``bias_rng`` the
+        detection bias's noise (default ``rng``; sim_camera_error.py's ~seed draws it in the
+        ROS engine). Raises the camera and kuka libraries' errors."""
         if not camera:
             chain = compute_chain(self.T_kuka_divot_mm, self.cad)
             return Calibration(mm_to_m(chain.T_kuka_ws), mm_to_m(chain.T_divot_cut), "CAD")
@@ -126,6 +134,7 @@ class SimWorldModel:
         T_rel = averager.result().T  # RelativePoseError when the markers were not seen
         bias = self.world.detection  # the camera's perspective error (sim_camera_error.py)
         if bias is not None:
-            T_rel = bias.apply(T_rel, seen[self.markers.divot_id], seen[self.markers.work_id], rng)
+            T_d, T_w = seen[self.markers.divot_id], seen[self.markers.work_id]
+            T_rel = bias.apply(T_rel, T_d, T_w, rng if bias_rng is None else bias_rng)
         chain = compute_chain(self.T_kuka_divot_mm, self.cad, m_to_mm(T_rel))
         return Calibration(mm_to_m(chain.T_kuka_ws), T_rel, "camera")

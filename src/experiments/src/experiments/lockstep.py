@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from experiments.calibration_sim import SimWorldModel, draw_trial_world
+from experiments.calibration_sim import SimWorldModel, camera_error_seed, draw_trial_world
 from experiments.operator import PHASES, OperatorParams, SimulatedOperator
 from experiments.operator_params import CONFIG_FILE as OPERATOR_CONFIG_FILE
 from experiments.operator_params import OperatorConfig
@@ -110,7 +110,10 @@ class LockstepEngine:
         cfg = self.kuka_config
         world = SimWorldModel(world=draw_trial_world(seed)) if self.draw_worlds else self.world
         provisional = setupROS(cfg)
-        cal = world.calibrate(configuration.camera_calibration, provisional, rng=rng)
+        bias_rng = np.random.default_rng(camera_error_seed(seed))  # as sim_camera_error's
+        cal = world.calibrate(
+            configuration.camera_calibration, provisional, rng=rng, bias_rng=bias_rng
+        )
         ws_center = cal.T_kuka_ws[:3, 3]
         row.calibration_error_mm = float(np.linalg.norm(ws_center - world.true_hole)) * 1e3
         teleop = setupROS(cfg, ws_center)

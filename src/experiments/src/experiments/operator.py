@@ -5,12 +5,16 @@ visual estimate with its own error (``aim_sd`` per trial, a fresh ``reentry_sd``
 re-entry) and the tool tip as the robot's measured tool tip, ``visual_delay`` old, refreshed at
 ``view_rate`` with ``visual_noise`` per look. It plans the task in the robot's work area
 (iiwa_link_0, m) relative to the hole as it sees it, and corrects laterally by move-and-wait
-(Ferrell 1965): while its plan holds still sideways, it compares where it meant the tool to be
-with where it sees it, moves the hand by ``visual_gain`` times that error (errors below
-``deadband`` ignored) over ``correction_time``, then waits its visual delay plus ``wait`` for
-the result before looking for the next correction; the hand never strays more than
-``correction_limit`` from its plan. Waiting for the result keeps the correction stable when
-the robot and the views lag, as a person's is. On top, the hand trembles (band-limited noise around
+(Ferrell 1965): once its plan has held still sideways for ``wait`` (the result of a motion
+is in), it compares where it meant the tool to be with where it sees it, moves the hand by
+``visual_gain`` times that error (errors below ``deadband`` ignored) over ``correction_time``,
+then waits its visual delay plus ``wait`` for the result before the next look; the hand never
+strays more than ``correction_limit`` from its plan. Waiting for the result keeps the
+correction stable when the robot and the views lag, as a person's is. When it looks depends on
+its plan only (one look per move-and-wait cycle, whether it moved or not) and each look draws
+its own noise: a tool seen a few milliseconds earlier or later changes what it sees a little,
+never which looks it makes (the ROS and lockstep engines then make the same decisions).
+On top, the hand trembles (band-limited noise around
 ``tremor_frequency``) and drifts slowly (below ``drift_cutoff``).
 
 The output is the intended hand position as a tool-tip point (``target(t, seen_tip)``); the
@@ -27,7 +31,6 @@ estimate of the hole: without guidance the re-entry lands elsewhere), WITHDRAW, 
 """
 
 from bisect import bisect_right
-from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
@@ -37,7 +40,7 @@ from experiments.operator_params import OperatorError, OperatorParams
 PHASES = ("MOVE_AWAY", "APPROACH", "DESCEND", "DRILL", "CLEAR", "WITHDRAW", "DONE")
 CORRECTING = ("APPROACH", "DESCEND", "DRILL", "CLEAR")
 NOISE_DT = 0.001  # [s] grid of the pre-drawn tremor and drift
-SETTLED = 0.0003  # [m] a tool that moved less than this during `wait` is seen at rest
+HISTORY = 3.0  # [s] seen tool tips kept (at least visual_delay + wait: <= 1.25 s)
 
 __all__ = ["PHASES", "OperatorError", "OperatorParams", "SimulatedOperator", "band_noise"]
 
@@ -95,12 +98,14 @@ class SimulatedOperator:
         self._noise = None  # tremor + drift, drawn on first use (its own random stream)
         frames = int(np.ceil((self.duration + 2.0) * p.view_rate)) + 1
         self._look_noise = np.random.default_rng([p.seed, 2]).normal(0, p.visual_noise, (frames, 2))
-        self._seen = deque()
-        self._recent = deque()  # (t, (2,)) the seen tool tips of the last 2 s, for motion
+        self._seen_t, self._seen_x = [], []  # the seen tool tips (time, (3,)) in time order
         self._t_last = None
+        self._frame = -1  # the last view frame looked at
         self.correction = np.zeros(2)  # lateral offset (x, y) of the hand from its plan [m]
         self._move = (0.0, np.zeros(2), np.zeros(2))  # (start time, from, to) of a correction
         self._next_look = 0.0
+        self.moves = []  # (time [s], seen tool tip (2,), correction (2,) it moves to) per move
+        self.looks = 0  # looks so far (each draws its own visual noise)
 
     def _build(self, hole, start, y_tool):
         p, up = self.params, np.array([0.0, 0.0, 1.0])
@@ -145,32 +150,31 @@ class SimulatedOperator:
         leg = self._leg(t)
         return "DONE" if leg is None else leg.phase
 
-    def _perceived(self, t):
-        """(time of the frame, the tool tip (2,) x, y as seen in it): the frame shown
-        ``visual_delay`` ago, with the noise of that look; None before the first frame."""
-        p = self.params
-        frame = int(np.floor((t - p.visual_delay) * p.view_rate))
-        if frame < 0:
+    def _seen(self, s):
+        """The tool tip (3,) the views showed at time s: linear between the seen samples
+        around s (the last one when none is later yet); None before the first sample."""
+        i = bisect_right(self._seen_t, s)
+        if i == 0:
             return None
-        t_frame = frame / p.view_rate
-        while len(self._seen) > 1 and self._seen[1][0] <= t_frame:
-            self._seen.popleft()
-        if not self._seen or self._seen[0][0] > t_frame:
-            return None
-        noise = self._look_noise[min(frame, len(self._look_noise) - 1)]
-        return t_frame, self._seen[0][1][:2] + noise
+        if i == len(self._seen_t):
+            return self._seen_x[-1]
+        t0, t1 = self._seen_t[i - 1], self._seen_t[i]
+        w = (s - t0) / (t1 - t0)
+        return (1.0 - w) * self._seen_x[i - 1] + w * self._seen_x[i]
 
-    def _settled(self, t, t_frame):
-        """The plan holds still sideways now and since `wait` before the frame, and the tool
-        was seen at rest over that wait (a person waits for a lagging robot to stop)."""
-        p = self.params
-        if not all(self._still(self._leg(s)) for s in (t, t_frame, t_frame - p.wait)):
-            return False
-        then = [xy for s, xy in self._recent if t_frame - p.wait <= s <= t_frame]
-        if not then:
-            return False
-        moved = then[-1] - then[0]
-        return float(np.sqrt(moved @ moved)) < SETTLED
+    def _perceived(self, frame, look):
+        """The tool tip (2,) x, y as seen in view frame ``frame`` (taken at frame / view_rate)
+        at the trial's ``look``-th look, with that look's noise; None before the first
+        sample."""
+        tip = self._seen(frame / self.params.view_rate)
+        if tip is None:
+            return None
+        return tip[:2] + self._look_noise[min(look, len(self._look_noise) - 1)]
+
+    def _ready(self, t, t_frame):
+        """The plan holds still sideways now, in the frame and `wait` before it (the person
+        waits for the result of a motion before judging it)."""
+        return all(self._still(self._leg(s)) for s in (t, t_frame, t_frame - self.params.wait))
 
     @staticmethod
     def _still(leg):
@@ -216,43 +220,75 @@ class SimulatedOperator:
         s = x - i
         return (1.0 - s) * self._noise[i] + s * self._noise[i + 1]
 
-    def target(self, t, seen_tip=None):
+    def _correction_at(self, t):
+        t0, start, end = self._move
+        s = min(max((t - t0) / self.params.correction_time, 0.0), 1.0)
+        return start + s * (end - start)
+
+    def _look(self, frame):
+        """The look at view frame ``frame``, the moment it is shown (``visual_delay`` after it
+        was taken), once the plan is still and the last look's move-and-wait cycle is over: a
+        corrective move when the seen error exceeds the deadband. The next look comes one
+        cycle (correction_time + visual_delay + wait) later whether it moved or not, so when
+        the person looks depends on the plan only, never on what it saw."""
+        p = self.params
+        t_frame = frame / p.view_rate
+        t = t_frame + p.visual_delay
+        leg = self._leg(t)
+        if leg is None or leg.phase not in CORRECTING or t < self._next_look:
+            return
+        if not self._ready(t, t_frame):
+            return
+        seen = self._perceived(frame, self.looks)
+        if seen is None:
+            return
+        self.looks += 1
+        self._next_look = t + p.correction_time + p.visual_delay + p.wait
+        # where the tool should have been in that frame (relative to the hole as the person
+        # sees it) minus where it was seen
+        error = self.plan(t_frame)[:2] - seen
+        size = float(np.sqrt(error @ error))
+        if size <= p.deadband:
+            return
+        start = self._correction_at(t)
+        target = start + p.visual_gain * (1.0 - p.deadband / size) * error
+        size = float(np.sqrt(target @ target))
+        if size > p.correction_limit:
+            target *= p.correction_limit / size
+        self._move = (t, start, target)
+        self.moves.append((t, seen, target))
+
+    def target(self, t, seen_tip=None, seen_time=None):
         """Intended hand position (3,) as a tool-tip point in iiwa_link_0 [m] at time t [s].
 
-        ``seen_tip`` (3,) [m]: the robot's measured tool tip now (what the views show; the
-        operator's delay and noise are applied here); None: nothing new is seen. Call with
-        non-decreasing t: the correction evolves over the calls.
+        ``seen_tip`` (3,) [m]: the robot's measured tool tip (what the views show; the
+        operator's delay and noise are applied here), measured at ``seen_time`` [s] on t's
+        clock (default t; a sample older than the last one is ignored); None: nothing new is
+        seen. Call with non-decreasing t: the correction evolves over the calls.
+
+        The person looks at every view frame the moment it is shown (frame k, taken at
+        k / view_rate, is seen ``visual_delay`` later), and sees the tool tip the views showed
+        when the frame was taken: the corrections are the same whatever the rate and jitter of
+        the calls, and whatever the delay of the seen samples, as long as they arrive within
+        the visual delay.
         """
         t = float(t)
         if self._t_last is not None and t < self._t_last:
             raise OperatorError(f"t = {t}: earlier than the last call ({self._t_last})")
         self._t_last = t
-        if seen_tip is not None:
-            seen_tip = np.asarray(seen_tip, dtype=float).reshape(3)
-            self._seen.append((t, seen_tip))
-            self._recent.append((t, seen_tip[:2]))
-            while self._recent[0][0] < t - 2.0:
-                self._recent.popleft()
-        leg = self._leg(t)
         p = self.params
-        if leg is not None and leg.phase in CORRECTING and t >= self._next_look:
-            look = self._perceived(t)
-            if look is not None and self._settled(t, look[0]):
-                # where the tool should have been in that frame (relative to the hole as the
-                # person sees it) minus where it was seen
-                error = self.plan(look[0])[:2] - look[1]
-                size = float(np.sqrt(error @ error))
-                if size > p.deadband:
-                    step = p.visual_gain * (1.0 - p.deadband / size) * error
-                    target = self.correction + step
-                    size = float(np.sqrt(target @ target))
-                    if size > p.correction_limit:
-                        target *= p.correction_limit / size
-                    self._move = (t, self.correction.copy(), target)
-                    self._next_look = t + p.correction_time + p.visual_delay + p.wait
-        t0, start, end = self._move
-        s = min(max((t - t0) / self.params.correction_time, 0.0), 1.0)
-        self.correction = start + s * (end - start)
+        if seen_tip is not None:
+            s = t if seen_time is None else float(seen_time)
+            if not self._seen_t or s > self._seen_t[-1]:
+                self._seen_t.append(s)
+                self._seen_x.append(np.array(seen_tip, dtype=float).reshape(3))
+            if len(self._seen_t) > 4096 and self._seen_t[1024] < t - HISTORY:
+                del self._seen_t[:1024], self._seen_x[:1024]
+        for frame in range(self._frame + 1, int(np.floor((t - p.visual_delay) * p.view_rate)) + 1):
+            self._look(frame)
+            self._frame = frame
+        self.correction = self._correction_at(t)
+        leg = self._leg(t)
         plan = self._legs[-1].b if leg is None else leg.position(t)
         out = plan + self.hand_scale * self.hand_noise(t)
         out[:2] += self.correction

@@ -46,7 +46,7 @@ def test_the_operator_module_knows_no_scene_no_configuration_no_ros():
         if isinstance(n, ast.Import | ast.ImportFrom)
         for a in n.names
     }
-    assert imported <= {"bisect", "collections", "dataclasses", "numpy", "experiments"}
+    assert imported <= {"bisect", "dataclasses", "numpy", "experiments"}
     names = set(inspect.signature(SimulatedOperator).parameters)
     assert names == {"hole_top", "start", "tool_rotation", "params", "hand_scale"}
     op = SimulatedOperator(HOLE, MAPPING.anchor, MAPPING.tool_rotation)  # no scene, no config
@@ -253,3 +253,46 @@ def test_feedback_changes_the_forces_not_the_intended_path(hand_runs):
     (_, on), (_, shown) = hand_runs["on"], hand_runs["shown"]
     np.testing.assert_array_equal(shown.intended, on.intended)
     assert np.abs(on.force - shown.force).max() > 0.5
+
+
+def moves(op, times, seen):
+    """The operator's corrective moves (start time, to (2,)) over calls at ``times``;
+    ``seen(t)``: (tool tip (3,), its time) or (None, None) at a call."""
+    out = []
+    for t in times:
+        op.target(t, *seen(t))
+        if not out or out[-1][0] != op._move[0]:
+            out.append((op._move[0], op._move[2].copy()))
+    return out
+
+
+def test_corrections_do_not_depend_on_the_call_rate_nor_the_seen_samples_delay():
+    """The ROS engine calls the operator at a jittered ~200 Hz and shows it tool tips measured
+    at 100 Hz that arrive 15-40 ms late; the lockstep engine calls it every 1 ms with the tip
+    of that moment. With the same tool motion, the operator makes the same corrections."""
+    op_a, op_b = make(seed=21), make(seed=21)
+    plan = make(seed=21, **QUIET)
+    offset = np.array([4e-4, -3e-4, 0.0])
+
+    def tip(s):
+        wobble = 2e-4 * np.array([np.sin(2 * np.pi * 0.5 * s), np.cos(2 * np.pi * 0.3 * s), 0])
+        return plan.plan(s) + offset + wobble
+
+    end = op_a.duration + 0.5
+    fast = moves(op_a, np.arange(0.0, end, 0.001), lambda t: (tip(t), t))
+    rng = np.random.default_rng(3)
+    calls = np.cumsum(rng.uniform(0.002, 0.009, int(end / 0.002)))
+    calls = calls[calls < end]
+
+    def late(t):  # the newest 100 Hz sample that has arrived by t
+        stamp = np.floor((t - 0.015 - rng.uniform(0.0, 0.025)) * 100.0) / 100.0
+        return (tip(stamp), stamp) if stamp >= 0.0 else (None, None)
+
+    slow = moves(op_b, calls, late)
+    assert len(fast) > 5  # it corrected
+    assert [m[0] for m in slow] == pytest.approx([m[0] for m in fast], abs=1e-9)
+    np.testing.assert_allclose([m[1] for m in slow], [m[1] for m in fast], atol=2e-6)
+    # a robot lagging 40 ms more is seen a little elsewhere: the same looks, nearby moves
+    lagging = moves(make(seed=21), np.arange(0.0, end, 0.001), lambda t: (tip(t - 0.04), t))
+    assert [m[0] for m in lagging] == pytest.approx([m[0] for m in fast], abs=1e-9)
+    np.testing.assert_allclose([m[1] for m in lagging], [m[1] for m in fast], atol=1e-4)
