@@ -21,12 +21,11 @@ import rospy
 
 from experiments.runner import FIGURES
 
-# Issue 9 asks for 0.05 mm. Measured over five runs (SHSC, seed 1): 0.007, 0.050, 0.054, 0.064,
-# 0.099 mm, the ROS engine's hole the smaller one in the last three: its loops run slower than
-# 1 kHz on two loaded cores, and a slower servo filters more of the hand's 8-12 Hz tremor out of
-# the tool path. Until that is modelled in the lockstep engine (or shown to be load alone), the
-# test holds the engines to 0.1 mm and the docs say the 0.05 mm target is not met.
-DIAMETER_TOLERANCE = 0.1  # [mm]
+# Issue 9: 0.05 mm. What made the engines differ (docs/experiments.md, engine agreement): the
+# operator's looks depended on its call rate and on the tf pipeline's delay, and the ROS
+# system's camera error was drawn with seed 0 in every trial; both are fixed, and the engines'
+# holes now differ by 0.01-0.03 mm.
+DIAMETER_TOLERANCE = 0.05  # [mm]
 
 ENGINE_COLUMNS = (
     "error_global_mm",
@@ -85,6 +84,7 @@ class TestEngines(unittest.TestCase):
             ros = run(out / "ros", "ros", "SHSC")[0]
             lockstep = run(out / "lockstep", "lockstep", "SHSC")[0]
             rospy.loginfo("ros %s\nlockstep %s", ros, lockstep)
+            print(f"agreement: ros {ros}\nlockstep {lockstep}", flush=True)
             for axis in ("x", "y"):
                 a, b = float(ros[f"error_{axis}_mm"]), float(lockstep[f"error_{axis}_mm"])
                 self.assertAlmostEqual(a, b, delta=0.1, msg=f"centre {axis}: ros {a}, lockstep {b}")
