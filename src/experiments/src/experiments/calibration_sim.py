@@ -115,7 +115,9 @@ class SimWorldModel:
         if not camera:
             chain = compute_chain(self.T_kuka_divot_mm, self.cad)
             return Calibration(mm_to_m(chain.T_kuka_ws), mm_to_m(chain.T_divot_cut), "CAD")
-        q = calibration_joints(teleop, load_calibration_position())
+        # where the robot stops: kuka_test's PTP target as the KST protocol sends it (1e-4 rad,
+        # kuka.kst_client); the markers' tilt, hence T_KUKA^WS's z, changes by ~0.2 mm per 1e-4 rad
+        q = np.round(calibration_joints(teleop, load_calibration_position()), 4)
         T_cam = camera_pose(teleop, q, load_camera_in_flange())  # the nominal mount (tf)
         if self.world.T_mount_error is not None:  # the true camera, as camera_node renders it
             T_cam = T_cam @ self.world.T_mount_error
