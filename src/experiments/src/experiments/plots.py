@@ -40,14 +40,25 @@ def _bars(ax, stats, colour):
     )
     ax.axhline(0.0, color="k", lw=0.8)
     ax.set_xticks(range(len(names)))
-    ax.set_xticklabels([f"{n}\n(thesis {CONFIGURATIONS[n].thesis_name})" for n in names])
+    ax.set_xticklabels([_tick(n) for n in names])
+
+
+def _bar_size(stats):
+    """Figure size (in) of a bar chart: 6 x 4, wider from five bars on (their labels)."""
+    return (max(6.0, 1.5 * len(stats)), 4.0)
+
+
+def _tick(name):
+    thesis = CONFIGURATIONS[name].thesis_name
+    return f"{name}\n(thesis {thesis})" if thesis else f"{name}\n(no thesis data)"
 
 
 def position_error(path, rows):
     """Figure 7.3: global position error, mean with SD bars."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(6, 4))
-    _bars(ax, _by_config(rows, "error_global_mm"), "tab:blue")
+    stats = _by_config(rows, "error_global_mm")
+    fig, ax = plt.subplots(figsize=_bar_size(stats))
+    _bars(ax, stats, "tab:blue")
     ax.set(ylabel="global position error [mm]", title="Position error (Fig. 7.3), bars: SD")
     fig.tight_layout()
     fig.savefig(path, dpi=90)
@@ -57,8 +68,8 @@ def position_error(path, rows):
 def axis_errors(path, rows):
     """Figure 7.4: the error per axis, mean with SD bars."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(7, 4))
     stats = [_by_config(rows, f"error_{a}_mm") for a in "xyz"]
+    fig, ax = plt.subplots(figsize=(max(7.0, 1.5 * len(stats[0])), 4.0))
     names = list(stats[0])
     x = np.arange(len(names))
     for k, (a, s) in enumerate(zip("xyz", stats, strict=True)):
@@ -83,8 +94,9 @@ def axis_errors(path, rows):
 def diameter_error(path, rows):
     """Figure 7.5: diameter error against 5 mm, mean with SD bars."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(6, 4))
-    _bars(ax, _by_config(rows, "diameter_error_mm"), "tab:orange")
+    stats = _by_config(rows, "diameter_error_mm")
+    fig, ax = plt.subplots(figsize=_bar_size(stats))
+    _bars(ax, stats, "tab:orange")
     ax.set(ylabel="diameter error [mm]", title="Diameter error vs 5 mm (Fig. 7.5), bars: SD")
     fig.tight_layout()
     fig.savefig(path, dpi=90)
@@ -112,7 +124,7 @@ def holes(path, surfaces, target_xy, half=0.005):
         w = max(half * 1e3, 0.5 * max(abs(hx - tx), abs(hy - ty)) + 4.0)
         ax.set_xlim(cx - w, cx + w)
         ax.set_ylim(cy - w, cy + w)
-        ax.set_title(f"{name} (thesis {CONFIGURATIONS[name].thesis_name})")
+        ax.set_title(_tick(name).replace("\n", " "), fontsize=9)
         ax.set_xlabel("x [mm]")
     axes[0].set_ylabel("y [mm] (qr_cut)")
     fig.suptitle("Drilled holes, top view (Fig. 7.1); dashed: the 5 mm target")
@@ -133,6 +145,8 @@ def trajectories(path, tracks, target_xy, drill_phases=(3,)):
     for k, name in enumerate(names):
         top, side = axes[0, k], axes[1, k]
         for _, tip, phase in tracks[name]:
+            if len(tip) == 0:  # a trial that ended before the task (calibration refused)
+                continue
             p = np.asarray(tip) * 1e3
             near = p[:, 2] < 5.0
             drilling = np.isin(phase, drill_phases)

@@ -32,7 +32,7 @@ def test_the_camera_is_rendered_at_the_joints_as_the_protocol_sends_them(monkeyp
 
     monkeypatch.setattr(calibration_sim, "render_rgb", render)
     with pytest.raises(RenderedError):
-        world.calibrate(True, teleop, rng=np.random.default_rng(0))
+        world.calibrate("camera", teleop, rng=np.random.default_rng(0))
     q = calibration_joints(teleop, load_calibration_position())
     assert np.abs(q - np.round(q, 4)).max() > 1e-6  # the IK's joints are not on the grid
     sent = camera_pose(teleop, np.round(q, 4), load_camera_in_flange()) @ world.world.T_mount_error
