@@ -76,6 +76,12 @@ def draw_trial_world(seed, directory=None):
     return world
 
 
+def camera_error_seed(seed):
+    """The seed of a trial's detection-bias noise (sim_camera_error.py ~seed): its own stream,
+    so that both engines draw the same camera error whatever else they draw."""
+    return [int(seed), 3]
+
+
 class SimWorldModel:
     """The simulated world of a trial and its calibration; ``world``: a sim-world mapping (a
     trial's draw), or None for the file ``files.sim_world``; ``markerless_files``:
@@ -108,11 +114,13 @@ class SimWorldModel:
         """(3,) m: the target hole's mouth in qr_cut (CAD's T_CUT^WS)."""
         return self.cad.cut_to_ws_mm / 1000.0
 
-    def calibrate(self, mode, teleop=None, frames=10, rng=None):
+    def calibrate(self, mode, teleop=None, frames=10, rng=None, bias_rng=None):
         """Calibration in ``mode`` (experiments.configurations.CALIBRATIONS): "cad", "camera"
         (``frames`` RGB images) or "markerless" (the depth frames of camera.launch); teleop:
-        the provisional kuka.setup_ros.Teleop, for the calibration pose. Raises the camera and
-        kuka libraries' errors (markerless: RegistrationError when the registration is
+        the provisional kuka.setup_ros.Teleop, for the calibration pose; ``rng`` draws the
+        pixel noise, ``bias_rng`` the camera mode's detection-bias noise (default ``rng``;
+        sim_camera_error.py's ~seed draws it in the ROS engine). Raises the camera and kuka
+        libraries' errors (markerless: RegistrationError when the registration is
         refused)."""
         if mode not in CALIBRATIONS:
             raise ConfigurationError(f"calibration = {mode!r}: one of {', '.join(CALIBRATIONS)}")
@@ -125,7 +133,9 @@ class SimWorldModel:
                 self._markerless = MarkerlessCamera(self.cad, self.markerless_files)
             T_kuka_ws, reg = self._markerless.calibrate(self.world, teleop, rng)
             return Calibration(T_kuka_ws, None, "markerless", reg)
-        q = calibration_joints(teleop, load_calibration_position())
+        # where the robot stops: kuka_test's PTP target as the KST protocol sends it (1e-4 rad,
+        # kuka.kst_client); the markers' tilt, hence T_KUKA^WS's z, changes by ~0.2 mm per 1e-4 rad
+        q = np.round(calibration_joints(teleop, load_calibration_position()), 4)
         T_cam = camera_pose(teleop, q, load_camera_in_flange())  # the nominal mount (tf)
         if self.world.T_mount_error is not None:  # the true camera, as camera_node renders it
             T_cam = T_cam @ self.world.T_mount_error
@@ -143,6 +153,7 @@ class SimWorldModel:
         T_rel = averager.result().T  # RelativePoseError when the markers were not seen
         bias = self.world.detection  # the camera's perspective error (sim_camera_error.py)
         if bias is not None:
-            T_rel = bias.apply(T_rel, seen[self.markers.divot_id], seen[self.markers.work_id], rng)
+            T_d, T_w = seen[self.markers.divot_id], seen[self.markers.work_id]
+            T_rel = bias.apply(T_rel, T_d, T_w, rng if bias_rng is None else bias_rng)
         chain = compute_chain(self.T_kuka_divot_mm, self.cad, m_to_mm(T_rel))
         return Calibration(mm_to_m(chain.T_kuka_ws), T_rel, "camera")

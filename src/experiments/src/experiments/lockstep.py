@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from camera.registration import RegistrationError
-from experiments.calibration_sim import SimWorldModel, draw_trial_world
+from experiments.calibration_sim import SimWorldModel, camera_error_seed, draw_trial_world
 from experiments.material import HeightFieldBlock
 from experiments.operator import PHASES, OperatorParams, SimulatedOperator
 from experiments.operator_params import CONFIG_FILE as OPERATOR_CONFIG_FILE
@@ -114,8 +114,11 @@ class LockstepEngine:
         cfg = self.kuka_config
         world = SimWorldModel(world=draw_trial_world(seed)) if self.draw_worlds else self.world
         provisional = setupROS(cfg)
+        bias_rng = np.random.default_rng(camera_error_seed(seed))  # as sim_camera_error's
         try:
-            cal = world.calibrate(configuration.calibration, provisional, rng=rng)
+            cal = world.calibrate(
+                configuration.calibration, provisional, rng=rng, bias_rng=bias_rng
+            )
         except RegistrationError as e:  # computation.py answers /camera/calibrate "failed"
             row.status = f"calibration refused: {e}"
             row.wall_time_s = time.perf_counter() - wall
