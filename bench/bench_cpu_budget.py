@@ -226,10 +226,12 @@ def section(runs, cores):
         lines.append(f"| {n}{tag} | " + " | ".join(cells) + " |")
     totals = [f"**{sum(r['per_node'].values()):.1f} ({r['share'] * 100:.1f})**" for r in runs]
     lines.append("| **whole system** | " + " | ".join(totals) + " |")
-    busiest = max(r["load"][1] for r in runs)
+    # The demo's own 20 processes raise the load average while it runs (about 3-4 on 2
+    # cores): only what ran before the first demo says whether other work shared the machine.
+    busiest = runs[0]["load"][0]
     if len(done) < len(runs):
         verdict = "not judged (a run failed)"
-    elif busiest > 2.0 * cores:
+    elif busiest > 0.5 * cores:
         verdict = "not judged (the machine was loaded, see below)"
     else:
         verdict = "met" if all(r["share"] <= TARGET_SHARE for r in runs) else "NOT met"
@@ -239,10 +241,11 @@ def section(runs, cores):
         f"(issue 13, camera at the thesis's 15 / 10 Hz): {verdict}; "
         "latency p50 <= 2 ms, p99 <= 10 ms on a quiet machine.",
     ]
-    if busiest > 2.0 * cores:
+    if busiest > 0.5 * cores:
         lines += [
             "",
-            f"Read with care: the load average reached {busiest:.1f} on {cores} cores, so the "
+            f"Read with care: the load average was {busiest:.1f} on {cores} cores before the "
+            "first demo (other work on the machine), so the "
             "demo was starved (longer wall time, fewer commands, the camera behind its rate): "
             "its share is then a lower bound of what it needs, and the latency is the "
             "machine's. Run `make bench` on a quiet machine to judge the targets.",

@@ -53,6 +53,7 @@ def test_teleop_msgs_holds_definitions_only():
     code = [p for p in pkg.rglob("*") if p.suffix in (".py", ".cpp", ".h")]
     assert code == []
     assert sorted(p.name for p in (pkg / "msg").iterdir()) == [
+        "CommandLog.msg",
         "HapticState.msg",
         "KukaState.msg",
         "MarkerPose.msg",
