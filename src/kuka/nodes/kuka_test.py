@@ -255,10 +255,8 @@ class KukaTestNode:
             self.command_pub.publish(msg)
 
     def publish_command_log(self, _event):
-        stamps, positions, dropped = self.command_log.drain()
-        if stamps or dropped:
-            msg = CommandLog(joint_names=self.joint_names, stamps=stamps, positions=positions)
-            msg.header.stamp, msg.dropped = rospy.Time.now(), dropped
+        msg = conversions.command_log(self.joint_names, self.command_log, rospy.Time.now())
+        if msg is not None:
             self.command_log_pub.publish(msg)
 
     def on_ws_center(self, msg):

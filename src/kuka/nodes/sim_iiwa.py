@@ -28,6 +28,7 @@ import numpy as np
 import rospy
 from sensor_msgs.msg import JointState
 
+from kuka import conversions
 from kuka.command_log import CommandLogBuffer
 from kuka.robot_model import RobotModelError, load_robot_model
 from kuka.sim_iiwa import DEFAULT_INITIAL_JOINTS_DEG, SimIiwaError, SimIiwaServer
@@ -137,10 +138,8 @@ class SimIiwaNode:
             self.command_pub.publish(msg)
 
     def publish_command_log(self, _event):
-        stamps, positions, dropped = self.command_log.drain()
-        if stamps or dropped:
-            msg = CommandLog(joint_names=self.names, stamps=stamps, positions=positions)
-            msg.header.stamp, msg.dropped = rospy.Time.now(), dropped
+        msg = conversions.command_log(self.names, self.command_log, rospy.Time.now())
+        if msg is not None:
             self.command_log_pub.publish(msg)
 
     def run(self):

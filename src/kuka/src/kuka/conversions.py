@@ -9,7 +9,7 @@ from sensor_msgs.msg import JointState
 from visualization_msgs.msg import Marker, MarkerArray
 
 from kuka.rotations import QuaterniontoRotation, Rot2Quaternions
-from teleop_msgs.msg import SampleDrops
+from teleop_msgs.msg import CommandLog, SampleDrops
 
 
 def pose_to_matrix(pose):
@@ -67,6 +67,17 @@ def sphere_marker(p, frame_id, stamp, ns, color, size=0.01):
     m.scale.x = m.scale.y = m.scale.z = size
     m.color.r, m.color.g, m.color.b, m.color.a = color
     return m
+
+
+def command_log(names, log, stamp):
+    """teleop_msgs/CommandLog of what a kuka.command_log.CommandLogBuffer holds (drained), or
+    None when it holds nothing."""
+    stamps, positions, dropped = log.drain()
+    if not stamps and not dropped:
+        return None
+    msg = CommandLog(joint_names=list(names), stamps=stamps, positions=positions)
+    msg.header.stamp, msg.dropped = stamp, dropped
+    return msg
 
 
 def sample_drops(topic, sample_filter, stamp):

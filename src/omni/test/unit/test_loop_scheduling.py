@@ -37,6 +37,13 @@ def test_other_threads_without_a_realtime_haptic_thread_are_refused():
         OmniConfig.from_dict({"realtime_priority": 0, "others_priority": 5}, PACKAGE)
 
 
+def normal_priority_again():
+    """Leave the test process as it was: every thread back to SCHED_OTHER."""
+    for tid in os.listdir("/proc/self/task"):
+        with contextlib.suppress(OSError):
+            os.sched_setscheduler(int(tid), os.SCHED_OTHER, os.sched_param(0))
+
+
 def test_other_threads_are_raised_or_the_refusal_is_reported():
     idle = threading.Event()
     other = threading.Thread(target=idle.wait, daemon=True)
@@ -53,9 +60,7 @@ def test_other_threads_are_raised_or_the_refusal_is_reported():
     finally:
         haptic.stop()
         idle.set()
-        for tid in os.listdir("/proc/self/task"):  # leave the test process as it was
-            with contextlib.suppress(OSError):
-                os.sched_setscheduler(int(tid), os.SCHED_OTHER, os.sched_param(0))
+        normal_priority_again()
     assert haptic.stats.steps > 0
 
 
@@ -79,6 +84,4 @@ def test_threads_started_later_at_normal_priority_are_raised_too():
     finally:
         haptic.stop()
         idle.set()
-        for tid in os.listdir("/proc/self/task"):  # leave the test process as it was
-            with contextlib.suppress(OSError):
-                os.sched_setscheduler(int(tid), os.SCHED_OTHER, os.sched_param(0))
+        normal_priority_again()
