@@ -36,7 +36,7 @@ APT_PACKAGES=(
   python3-tf2-ros python3-tf2-geometry-msgs tf2-tools python3-pykdl liborocos-kdl-dev
   liburdfdom-dev liburdfdom-tools libeigen3-dev ros-robot-state-publisher
   # visualisation (rviz under Xvfb for tests and screenshots)
-  rviz xvfb imagemagick
+  rviz xvfb xauth imagemagick  # xauth: xvfb-run needs it, and apt only recommends it
   # operator's station: the Qt panel, its live plots, the camera throttled for recording
   python3-pyqt5 python3-pyqtgraph topic-tools
   # Python
