@@ -89,11 +89,23 @@ def machine_busy():
 TELEOP_MARK = "haptic MAIN_LOOP: targets on"
 
 
-def teleop_started(log):
-    try:
-        return TELEOP_MARK in log.read_text(errors="replace")
-    except OSError:
-        return False
+class LogWatch:
+    """Whether a line containing ``mark`` has appeared in a growing log; reads only what is new
+    since the last call (the log grows to megabytes, and it is polled every 0.25 s)."""
+
+    def __init__(self, path, mark):
+        self.path, self.mark, self.offset, self.tail = path, mark.encode(), 0, b""
+
+    def seen(self):
+        try:
+            with open(self.path, "rb") as f:
+                f.seek(self.offset)
+                new = f.read()
+        except OSError:
+            return False
+        self.offset += len(new)
+        text, self.tail = self.tail + new, (self.tail + new)[-len(self.mark) :]
+        return self.mark in text
 
 
 def run(demo_args, period=0.25):
@@ -101,6 +113,7 @@ def run(demo_args, period=0.25):
     (wall s, cpu s) of the teleoperation alone: from MAIN_LOOP to the end, or None)."""
     log = ROOT / "build" / "demo" / "roslaunch.log"
     log.unlink(missing_ok=True)
+    watch = LogWatch(log, TELEOP_MARK)
     proc = subprocess.Popen(
         ["scripts/demo.sh", *demo_args], cwd=ROOT, start_new_session=True, text=True
     )
@@ -109,7 +122,7 @@ def run(demo_args, period=0.25):
     t0 = time.monotonic()
     teleop = None  # (time, CPU seconds of all processes) when teleoperation began
     while proc.poll() is None:
-        if teleop is None and teleop_started(log):
+        if teleop is None and watch.seen():
             teleop = (time.monotonic(), sum(cpu.values()))
         for pid in descendants(proc.pid):
             st = read_stat(pid)

@@ -94,13 +94,12 @@ class RGBReader:
 
     def needs_image(self, now):
         """Subscribe to the image now? While averaging, ~continuous, watched, or a frame due."""
-        with self.lock:
-            if self.averager is not None and not self.averager.done:
-                return True
-        if self.p["continuous"] or self.debug_pub.get_num_connections() > 0:
-            return True
-        rate = self.p["idle_rate"]
-        return rate > 0 and now - self._last_idle >= 1.0 / rate
+        return (
+            self.averaging()
+            or self.p["continuous"]
+            or self.debug_pub.get_num_connections() > 0
+            or self.idle_due(now)
+        )
 
     def manage_stream(self, _event=None):
         """Timer: hold the image subscription exactly while needs_image()."""
@@ -113,13 +112,20 @@ class RGBReader:
             sub, self.image_sub = self.image_sub, None
             sub.unregister()
 
-    def wanted(self, now):
-        """Detect this frame? Always while averaging, else at most ~idle_rate per second."""
+    def averaging(self):
         with self.lock:
-            if self.averager is not None and not self.averager.done:
-                return True
+            return self.averager is not None and not self.averager.done
+
+    def idle_due(self, now):
+        """A frame between calibrations is due (at most ~idle_rate per second)."""
         rate = self.p["idle_rate"]
-        if rate > 0 and now - self._last_idle >= 1.0 / rate:
+        return rate > 0 and now - self._last_idle >= 1.0 / rate
+
+    def wanted(self, now):
+        """Detect this frame? Always while averaging, else when an idle frame is due."""
+        if self.averaging():
+            return True
+        if self.idle_due(now):
             self._last_idle = now
             return True
         return False

@@ -217,8 +217,7 @@ class SimIiwaServer(KstMainThread):
         self._close_listener()
         with self._cond:
             self.app_state, self.end_reason = "terminated", reason
-            self._servo_flag = False
-            self._servo_wake.set()
+            self._clear_servo_flag()
             if self._mode == "servo":
                 self._mode = "idle"
             self._cond.notify_all()
@@ -267,8 +266,7 @@ class SimIiwaServer(KstMainThread):
     def _restart_application(self):
         """strict=False: as if the operator restarted the application on the smartPAD."""
         with self._cond:
-            self._servo_flag = False
-            self._servo_wake.set()
+            self._clear_servo_flag()
             self._cond.notify_all()
             while self._mode != "idle" and not self._stop.is_set():
                 self._cond.wait(0.05)
@@ -299,12 +297,16 @@ class SimIiwaServer(KstMainThread):
         if servo and self.on_servo_command is not None:
             self.on_servo_command(target, wall)
 
+    def _clear_servo_flag(self):
+        """Under the lock: no servo cycle runs after this, and the servo thread wakes to end."""
+        self._servo_flag = False
+        self._servo_wake.set()
+
     def stop_servo(self):
         """The servo flag cleared: no servo cycle moves the joints after this (mode idle now;
         the real loop ends within its 1 ms cycle)."""
         with self._cond:
-            self._servo_flag = False
-            self._servo_wake.set()
+            self._clear_servo_flag()
             if self._mode == "servo":
                 self._mode = "idle"
 

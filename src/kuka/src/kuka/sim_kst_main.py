@@ -137,8 +137,7 @@ class KstMainThread:
             q = servo_step(q, self._jpos, max_step)
         if not self.model.within_limits(q):  # a refused destination: the servo ends
             self.servo_end_reason = "a servo destination beyond a joint limit"
-            self._servo_flag = False
-            self._servo_wake.set()
+            self._clear_servo_flag()
             return False
         self._joints = q
         return True

@@ -136,6 +136,7 @@ class HapticLoop:
             )
         self.priority_note = "normal priority"
         self.others_note = "other threads at normal priority"
+        self._others_refused = False  # SCHED_FIFO for the other threads was refused
         self.stats = LoopStatistics(self.period)
         self.error = None
         self.sample = None
@@ -150,6 +151,7 @@ class HapticLoop:
         gc.freeze()
         if self.others_priority > 0:
             changed, refused = realtime_threads(self.others_priority)
+            self._others_refused = refused is not None
             self.others_note = refused or (
                 f"{changed} other threads at SCHED_FIFO priority {self.others_priority}"
             )
@@ -161,12 +163,12 @@ class HapticLoop:
         a normal-priority thread that holds the GIL when the kernel preempts it stalls the
         haptic thread. Call it now and then (omni_node: with every /HapticDev/state); returns
         the number of threads changed."""
-        if self.others_priority <= 0 or self.others_note.startswith("other threads at normal"):
+        if self.others_priority <= 0 or self._others_refused:
             return 0
         skip = (self._thread.native_id,) if self._thread.native_id is not None else ()
         changed, refused = realtime_threads(self.others_priority, skip)
         if refused:
-            self.others_note = refused
+            self.others_note, self._others_refused = refused, True
         return changed
 
     def stop(self, timeout=1.0):
