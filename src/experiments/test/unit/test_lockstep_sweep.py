@@ -2,10 +2,10 @@
 value only (and is accepted by the engine), the nominal run shared by every parameter."""
 
 import csv
-import importlib.util
 from pathlib import Path
 
 import yaml
+from load_file import load_file
 
 from experiments.lockstep import LockstepEngine
 from experiments.operator_params import CONFIG_FILE, OperatorConfig, OperatorParams
@@ -14,10 +14,7 @@ SCRIPT = Path(__file__).resolve().parents[2] / "scripts" / "lockstep_sweep.py"
 
 
 def load_script():
-    spec = importlib.util.spec_from_file_location("lockstep_sweep", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_file("lockstep_sweep", SCRIPT)
 
 
 def test_level_file_changes_only_its_parameter(tmp_path):

@@ -3,12 +3,12 @@ correction is visual only (no scene, no configuration), its intended path depend
 seed and on what it sees."""
 
 import ast
-import importlib.util
 import inspect
 from pathlib import Path
 
 import numpy as np
 import pytest
+from load_file import load_file
 
 import experiments.operator as operator_module
 from experiments.operator import PHASES, OperatorError, OperatorParams, SimulatedOperator
@@ -198,10 +198,7 @@ def omni_test_scene():
     """The omni unit tests' thesis scene (src/omni/test/unit/conftest.py), loaded by path: a
     second module named ``conftest`` would shadow this package's own."""
     path = Path(__file__).resolve().parents[3] / "omni" / "test" / "unit" / "conftest.py"
-    spec = importlib.util.spec_from_file_location("omni_unit_scene", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_file("omni_unit_scene", path)
 
 
 FAST = {"speed": 0.03, "feed": 0.006, "dwell": 0.15, "leg_speed_sd_log": 0.0, "clear_cycles": 2}

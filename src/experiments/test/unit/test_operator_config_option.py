@@ -1,11 +1,11 @@
 """run_experiment.py --operator-config: a bad file is refused with a clear error before any
 trial runs, and the file given is the one the lockstep engine draws its operators from."""
 
-import importlib.util
 from pathlib import Path
 
 import pytest
 import yaml
+from load_file import load_file
 
 from experiments import lockstep
 from experiments.configurations import parse_configurations
@@ -16,10 +16,7 @@ NODE = Path(__file__).resolve().parents[2] / "nodes" / "run_experiment.py"
 
 
 def load_node():
-    spec = importlib.util.spec_from_file_location("run_experiment_node", NODE)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_file("run_experiment_node", NODE)
 
 
 def write_operator(path, **values):
