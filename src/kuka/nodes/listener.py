@@ -125,6 +125,8 @@ class Listener:
         self._samples = 0  # accepted samples (WorkspaceStatus.samples)
         self._status_sent = (-float("inf"), None)  # (time, inside) of the last status
         self._orientation = (None, None)  # (teleop, its home tool orientation as a Quaternion)
+        self._target_msg = PoseStamped()  # /Pose4kuka, reused for every sample
+        self._target_msg.header.frame_id = BASE
         self.filter = SampleFilter(max_sample_age, (HAPTIC_FRAME,))
         self.halted = None  # the rule-4 reason while no targets may be sent
         self._robot_emergency = False  # kuka_test was seen in EMERGENCY since the halt
@@ -231,6 +233,12 @@ class Listener:
             self._orientation = (teleop, quaternion)
         return quaternion
 
+    def status_msg(self, stamp, raw):
+        """The WorkspaceStatus of a sample (built only when it is published: most are not)."""
+        status = WorkspaceStatus(raw=conversions.to_point(raw), samples=self._samples)
+        status.header.stamp, status.header.frame_id = stamp, BASE
+        return status
+
     def on_haptic_pose(self, msg):
         teleop = self.teleop  # one Teleop for the whole sample
         if teleop is None:
@@ -248,12 +256,10 @@ class Listener:
             return
         self._samples += 1
         raw = teleop.mapping.haptic_to_robot(conversions.position(msg.pose.position))
-        status = WorkspaceStatus(header=msg.header, raw=conversions.to_point(raw))
-        status.samples = self._samples
-        status.header.frame_id = BASE
         try:
             constrained = teleop.workspace.getConstrainedPosition(raw)
         except WorkspaceError as e:
+            status = self.status_msg(msg.header.stamp, raw)
             status.rules_applied = WorkspaceStatus.RULE_FORBIDDEN
             status.error = str(e)
             self.status_pub.publish(status)
@@ -261,23 +267,25 @@ class Listener:
                 rospy.logerr("%s: %s: no targets until /kuka/reset (rule 4)", rospy.get_name(), e)
             self.halted, self._robot_emergency = str(e), False
             return
-        status.constrained = conversions.to_point(constrained.position)
-        status.inside = constrained.inside
-        status.rules_applied = constrained.rules
-        out = PoseStamped()
-        out.pose.position = conversions.to_point(constrained.position)
-        out.pose.orientation = self.home_orientation(teleop)
-        out.header.stamp, out.header.frame_id = msg.header.stamp, BASE
         if self.sending and self.halted is None:
+            out = self._target_msg  # reused: the synchronous publisher serialises it at once
+            position = out.pose.position
+            position.x, position.y, position.z = constrained.position.tolist()
+            out.pose.orientation = self.home_orientation(teleop)
+            out.header.stamp = msg.header.stamp
             self.pose_pub.publish(out)
         now = time.monotonic()
         last_time, last_inside = self._status_sent
         if (
-            status.rules_applied
-            or status.inside != last_inside
+            constrained.rules
+            or constrained.inside != last_inside
             or (now - last_time >= self.status_period)
         ):
-            self._status_sent = (now, status.inside)
+            self._status_sent = (now, constrained.inside)
+            status = self.status_msg(msg.header.stamp, raw)
+            status.constrained = conversions.to_point(constrained.position)
+            status.inside = constrained.inside
+            status.rules_applied = constrained.rules
             self.status_pub.publish(status)
         if self.target_pub.get_num_connections():
             stamp = msg.header.stamp

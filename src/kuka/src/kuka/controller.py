@@ -20,6 +20,7 @@ command of teleoperation, with the stamp of the target that produced it.
 """
 
 import enum
+import math
 import threading
 import time
 
@@ -287,7 +288,7 @@ class KukaController:
         sphere segment can leave it) and the IK's joint steps stay small (a joint-space
         interpolation to a far target bows out of the workspace)."""
         step = T[:3, 3] - self._setpoint
-        distance = np.linalg.norm(step)
+        distance = math.hypot(*step.tolist())
         limit = self.max_tool_speed * dt
         if distance > limit:
             step *= limit / distance

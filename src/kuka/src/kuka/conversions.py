@@ -8,17 +8,22 @@ from geometry_msgs.msg import Point, Pose
 from sensor_msgs.msg import JointState
 from visualization_msgs.msg import Marker, MarkerArray
 
-from kuka.rotations import QuaterniontoRotation, Rot2Quaternions
+from kuka.rotations import Rot2Quaternions, rotation_rows
 from teleop_msgs.msg import CommandLog, SampleDrops
 
 
 def pose_to_matrix(pose):
     """geometry_msgs/Pose -> (4, 4)."""
-    T = np.eye(4)
-    q = pose.orientation
-    T[:3, :3] = QuaterniontoRotation([q.w, q.x, q.y, q.z])
-    T[:3, 3] = [pose.position.x, pose.position.y, pose.position.z]
-    return T
+    q, p = pose.orientation, pose.position
+    r0, r1, r2 = rotation_rows(float(q.w), float(q.x), float(q.y), float(q.z))
+    return np.array(
+        (
+            (*r0, float(p.x)),
+            (*r1, float(p.y)),
+            (*r2, float(p.z)),
+            (0.0, 0.0, 0.0, 1.0),
+        )
+    )
 
 
 def matrix_to_pose(T):

@@ -37,7 +37,7 @@ def check_joint_limits(model, q, clearance=SERVO_CLEARANCE):
 def check_step(model, q, q_previous, dt):
     step = np.abs(np.asarray(q, dtype=float) - q_previous)
     allowed = model.velocity_limits * dt
-    if not np.all(step <= allowed + 1e-12):
+    if not (step <= allowed + 1e-12).all():
         j = int(np.argmax(step / allowed))
         raise GuardError(
             f"joint {j + 1} would move {math.degrees(step[j]):.3f} deg in {dt * 1e3:.1f} ms, "
@@ -54,8 +54,9 @@ class CommandGuard:
 
     def limit_step(self, q_target, q_previous, dt, fraction=0.5):
         """q_target moved at most `fraction` of the velocity limits * dt from q_previous."""
-        bound = fraction * self.model.velocity_limits * dt
-        return q_previous + np.clip(np.asarray(q_target) - q_previous, -bound, bound)
+        bound = self.model.velocity_limits * (fraction * dt)
+        # ufuncs rather than np.clip, whose dispatch costs more than the arithmetic here
+        return q_previous + np.minimum(np.maximum(np.subtract(q_target, q_previous), -bound), bound)
 
     def check(self, ik_result, q, q_previous, dt):
         """Raise GuardError unless q (7,) [rad] is safe to send after q_previous."""

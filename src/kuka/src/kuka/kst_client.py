@@ -20,6 +20,7 @@ Joint positions are (7,) arrays in rad; the flange pose is x, y, z [mm], A, B, C
 """
 
 import contextlib
+import math
 import socket
 import time
 
@@ -86,13 +87,14 @@ def check_joints(jpos, name="jpos", position_limits=None):
         raise ValueError(f"{name} = {jpos!r}: expected {N_JOINTS} numbers [rad]") from e
     if q.shape != (N_JOINTS,):
         raise ValueError(f"{name} has {q.size} values: expected {N_JOINTS} joint positions [rad]")
-    if not np.all(np.isfinite(q)):
-        raise ValueError(f"{name} = {q.tolist()}: every joint position must be finite")
+    values = q.tolist()  # floats: numpy's per-call overhead on 7 numbers is the cost at 1 kHz
+    if not all(map(math.isfinite, values)):
+        raise ValueError(f"{name} = {values}: every joint position must be finite")
     if position_limits is not None:
-        rounded = np.round(q, 4)  # what the server will receive
-        beyond = np.abs(rounded) > np.asarray(position_limits, dtype=float)
-        if np.any(beyond):
-            i = int(np.argmax(beyond))
+        # round() as the "%.4f" of the command does: what the server will receive
+        beyond = [abs(round(v, 4)) > limit for v, limit in zip(values, position_limits)]
+        if any(beyond):
+            i = beyond.index(True)
             raise ValueError(
                 f"{name}[{i}] = {q[i]:.4f} rad is beyond the joint limit "
                 f"+-{position_limits[i]:.4f} rad"
@@ -260,7 +262,7 @@ class KstClient:
 
     @staticmethod
     def _jp_command(q):
-        return "jp_" + "".join(format_number(v) + "_" for v in q)
+        return "jp_" + "".join(map("{:.4f}_".format, np.asarray(q, dtype=float).tolist()))
 
     # --- the iiwaPy3 operations -------------------------------------------------------------
     def getJointsPositions(self):

@@ -42,8 +42,8 @@ class RobotModel:
 
     def within_limits(self, q, margin=0.0):
         """True when every joint of q (7,) [rad] is at least `margin` [rad] inside its limit."""
-        q = np.asarray(q, dtype=float)
-        return bool(np.all(np.isfinite(q)) and np.all(np.abs(q) <= self.position_limits - margin))
+        # nan and inf fail the comparison, so it alone decides (one reduction: this runs at 1 kHz)
+        return bool((np.abs(np.asarray(q, dtype=float)) <= self.position_limits - margin).all())
 
 
 def load_robot_model(robot="LBR7R800", flange="media_flange", path=MODELS_FILE):

@@ -5,6 +5,8 @@ KUKA ABC angles (what iiwaPy3's getEEFPos returns, radians) are intrinsic Z-Y'-X
 R = Rz(A) @ Ry(B) @ Rx(C).
 """
 
+import math
+
 import numpy as np
 
 
@@ -14,18 +16,21 @@ class RotationError(ValueError):
 
 def QuaterniontoRotation(q):
     """Rotation matrix (3, 3) from a quaternion [qw, qx, qy, qz] (normalised here)."""
-    q = np.asarray(q, dtype=float).reshape(4)
-    n = np.linalg.norm(q)
-    if not np.isfinite(n) or n < 1e-12:
-        raise RotationError(f"quaternion = {q.tolist()}: must be finite and non-zero")
-    w, x, y, z = q / n
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    return np.array(rotation_rows(*np.asarray(q, dtype=float).reshape(4).tolist()))
+
+
+def rotation_rows(w, x, y, z):
+    """The rows of QuaterniontoRotation as floats: kuka_test converts every 1 kHz target, and
+    numpy's per-call overhead on four numbers was most of the cost (issue 13)."""
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    if not math.isfinite(n) or n < 1e-12:
+        raise RotationError(f"quaternion = {[w, x, y, z]}: must be finite and non-zero")
+    w, x, y, z = w / n, x / n, y / n, z / n
+    return [
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ]
 
 
 def Rot2Quaternions(R):

@@ -10,8 +10,6 @@ after this filter. Times in s, positions (3,) [m], quaternions (x, y, z, w).
 
 import math
 
-import numpy as np
-
 REASONS = ("non_finite", "bad_quaternion", "wrong_frame", "out_of_order", "too_old", "too_new")
 QUATERNION_TOLERANCE = 1e-2  # allowed | |q| - 1 |
 MAX_SAMPLE_AGE_RANGE = (1e-4, 10.0)  # allowed max_sample_age [s]
@@ -48,14 +46,16 @@ class SampleFilter:
         return sum(self.counts.values())
 
     def reason(self, stamp, now, frame_id, position, quaternion):
-        """Why the sample would be dropped (a REASONS value, with details), or None."""
-        p = np.asarray(position, dtype=float)
-        q = np.asarray(quaternion, dtype=float)
-        if not (np.all(np.isfinite(p)) and np.all(np.isfinite(q)) and math.isfinite(stamp)):
-            return "non_finite", f"position {p.tolist()}, quaternion {q.tolist()}"
-        norm = float(np.linalg.norm(q))
+        """Why the sample would be dropped (a REASONS value, with details), or None.
+        Plain float arithmetic: it runs for every sample of two 1 kHz streams, where numpy's
+        per-call overhead on seven numbers cost more than the checks (issue 13)."""
+        x, y, z = (float(v) for v in position)
+        qx, qy, qz, qw = (float(v) for v in quaternion)
+        if not all(map(math.isfinite, (x, y, z, qx, qy, qz, qw, stamp))):
+            return "non_finite", f"position {[x, y, z]}, quaternion {[qx, qy, qz, qw]}"
+        norm = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
         if abs(norm - 1.0) > QUATERNION_TOLERANCE:
-            return "bad_quaternion", f"quaternion {q.tolist()} has norm {norm:.4g}"
+            return "bad_quaternion", f"quaternion {[qx, qy, qz, qw]} has norm {norm:.4g}"
         if frame_id not in self.frames:
             return "wrong_frame", f"frame {frame_id!r}, expected one of {list(self.frames)}"
         age = now - stamp

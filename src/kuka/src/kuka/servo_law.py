@@ -40,7 +40,7 @@ def servo_step(q, q_cmd, max_step=None):
     disp = servo_displacement(np.asarray(q_cmd, dtype=float) - q)
     if max_step is not None:
         limit = np.asarray(max_step, dtype=float)
-        disp = np.clip(disp, -limit, limit)
+        disp = np.minimum(np.maximum(disp, -limit), limit)  # np.clip: dearer per call
     return q + disp
 
 

@@ -49,6 +49,10 @@ class Workspace:
         self.z_limits = np.asarray(z_limits, dtype=float)
         self.sphere_limits = np.asarray(sphere_limits, dtype=float)
         self.d1 = float(d1)
+        # the same as floats, for the per-sample path
+        self._cos_heading, self._sin_heading = math.cos(self.heading), math.sin(self.heading)
+        self._z_limits = tuple(float(v) for v in self.z_limits)
+        self._sphere_limits = tuple(float(v) for v in self.sphere_limits)
 
     @classmethod
     def from_config(cls, config, model):
@@ -64,7 +68,7 @@ class Workspace:
     def horizontal_limits(self, z):
         """Allowed horizontal distance [m] from the z axis at height z: (min, max)."""
         dz2 = (z - self.d1) ** 2
-        inner, outer = self.sphere_limits
+        inner, outer = self._sphere_limits
         return math.sqrt(max(inner**2 - dz2, 0.0)), math.sqrt(max(outer**2 - dz2, 0.0))
 
     def center(self):
@@ -94,25 +98,29 @@ class Workspace:
         return math.atan2(math.sin(a), math.cos(a))
 
     def getConstrainedPosition(self, p):
-        """The target p (3,) [m] moved inside by rules 1-3, or WorkspaceError (rule 4)."""
-        p = np.asarray(p, dtype=float).reshape(3)
-        if not np.all(np.isfinite(p)):
-            raise WorkspaceError(f"target {p.tolist()} m is not a finite point")
-        if p[2] < 0.0:
-            raise WorkspaceError(f"target {p.tolist()} m is below z = 0 (rule 4)")
-        if float(p[:2] @ self.direction[:2]) < 0.0:
+        """The target p (3,) [m] moved inside by rules 1-3, or WorkspaceError (rule 4).
+        In plain floats: listener and kuka_test call it for every 1 kHz sample (issue 13)."""
+        try:
+            x, y, z = (float(v) for v in p)
+        except (TypeError, ValueError) as e:
+            raise WorkspaceError(f"target {p!r}: expected a point (x, y, z) [m]") from e
+        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
+            raise WorkspaceError(f"target {[x, y, z]} m is not a finite point")
+        if z < 0.0:
+            raise WorkspaceError(f"target {[x, y, z]} m is below z = 0 (rule 4)")
+        if x * self._cos_heading + y * self._sin_heading < 0.0:
             raise WorkspaceError(
-                f"target {p.tolist()} m lies behind the base, on the negative side of the "
+                f"target {[x, y, z]} m lies behind the base, on the negative side of the "
                 f"centre line {self.direction.round(4).tolist()} (rule 4)"
             )
         rules = 0
-        z = float(p[2])
-        zl, zu = self.z_limits
+        zl, zu = self._z_limits
         if z < zl - _EPS or z > zu + _EPS:  # rule 1
             z = min(max(z, zl), zu)
             rules |= RULE_Z
-        azimuth = self._azimuth(p)
-        h = math.hypot(p[0], p[1])
+        a = math.atan2(y, x) - self.heading
+        azimuth = math.atan2(math.sin(a), math.cos(a))
+        h = math.hypot(x, y)
         h_min, h_max = self.horizontal_limits(z)
         if h < h_min - _EPS or h > h_max + _EPS:  # rule 2
             h = min(max(h, h_min), h_max)
@@ -123,9 +131,9 @@ class Workspace:
             azimuth = boundary
             rules |= RULE_ANGLE
         if rules == 0:
-            return Constrained(p.copy(), 0)
+            return Constrained(np.array((x, y, z)), 0)
         a = self.heading + azimuth
-        return Constrained(np.array([h * math.cos(a), h * math.sin(a), z]), rules)
+        return Constrained(np.array((h * math.cos(a), h * math.sin(a), z)), rules)
 
     def boundary_lines(self, samples=24):
         """Edges of the workspace as polylines (list of (N, 3) arrays) [m], for rviz markers:
