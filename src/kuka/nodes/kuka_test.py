@@ -13,7 +13,9 @@ a jerk-limited joint trajectory through the guarded direct servo (kuka.controlle
 cannot be interrupted), so /kuka/stop, EMERGENCY and /joint_states work in every phase.
 
 Connects with the KST client to ~robot_ip:~port (sim: 127.0.0.1); a loop thread runs
-kuka.controller.KukaController from the connection on (it alone talks to the robot).
+kuka.controller.KukaController from the connection on; while /Pose4kuka targets arrive in
+REAL_TIME, each target runs the control step in its subscriber's thread, at most at
+~servo_rate and never two steps at once (kuka.pacing).
 Publishes /kuka/state (teleop_msgs/KukaState), /joint_states (measured, iiwa_joint_1..7), the
 latched /kuka/at_home (std_msgs/Bool) and /kuka/dropped_targets (teleop_msgs/SampleDrops:
 /Pose4kuka glitches, kuka.sample_filter); subscribes /Pose4kuka, /kuka/workspace_status (rule
@@ -55,6 +57,7 @@ from kuka.controller import HALTED, KukaController, Mode
 from kuka.guard import GuardError
 from kuka.home import HomeError
 from kuka.kst_client import KstClient, KstError
+from kuka.pacing import StepPacer
 from kuka.reset_policy import home_refusal, reset_refusal
 from kuka.sample_filter import SampleFilter, SampleFilterError, check_max_sample_age
 from kuka.setup_ros import SetupError, load_teleop, setupROS
@@ -63,6 +66,8 @@ from teleop_msgs.msg import CommandLog, HapticState, KukaState, SampleDrops, Wor
 from teleop_msgs.srv import Calibrate
 
 BASE = "iiwa_link_0"
+#: Modes in which an arriving target runs the control step itself (kuka.pacing).
+TARGET_DRIVEN = (Mode.AT_HOME, Mode.REAL_TIME)
 WS_CENTER_SOURCES = ("file", "topic")
 
 
@@ -159,6 +164,7 @@ class KukaTestNode:
             position_limits=teleop.model.position_limits,
         )
         self.controller = KukaController(client, teleop)
+        self.pacer = StepPacer(self.controller.step, 1.0 / params["servo_rate"])
         self.filter = SampleFilter(params["max_sample_age"], (BASE,))
         self.state_pub = rospy.Publisher("/kuka/state", KukaState, queue_size=1)
         self.joint_pub = rospy.Publisher("/joint_states", JointState, queue_size=1)
@@ -221,6 +227,8 @@ class KukaTestNode:
             self.report_drop()
             return
         self.controller.set_target(conversions.pose_to_matrix(msg.pose), msg.header.stamp)
+        # the step runs here, in this thread, when it is due (kuka.pacing)
+        self.pacer.on_target(self.controller.mode in TARGET_DRIVEN)
 
     def report_drop(self):
         f = self.filter
@@ -238,6 +246,7 @@ class KukaTestNode:
         self._status = (forbidden, time.monotonic())
         if forbidden:
             self.controller.emergency(f"rule 4 on /kuka/workspace_status: {forbidden}")
+            self.pacer.wake()
 
     def on_haptic_state(self, msg):
         self._haptic = (msg.state, time.monotonic())
@@ -301,6 +310,7 @@ class KukaTestNode:
         """A guarded move run by the loop thread; MoveInterruptedError when it did not arrive."""
         c = self.controller
         ticket = c.request_move(q, reason, arrive, leave_halt)
+        self.pacer.wake()
         while not c.wait_move(ticket, timeout=0.1):
             if c.move_ended >= ticket:
                 raise MoveInterruptedError(f"{reason}: interrupted ({c.mode.name}: {c.reason})")
@@ -351,6 +361,7 @@ class KukaTestNode:
                 rospy.logwarn("%s: %s: %s", rospy.get_name(), name, e)
             except (CalibrationError, SetupError, HomeError, GuardError) as e:
                 self.controller.stop(f"{name} failed: {e}")
+                self.pacer.wake()
                 rospy.logerr("%s: %s failed: %s", rospy.get_name(), name, e)
             except rospy.ROSInterruptException:
                 pass
@@ -364,6 +375,7 @@ class KukaTestNode:
     # --- services --------------------------------------------------------------------------------
     def on_stop(self, _request):
         self.controller.stop("stop requested on /kuka/stop")
+        self.pacer.wake()
         return TriggerResponse(success=True, message="stopping every motion and holding")
 
     def on_reset(self, _request):
@@ -432,18 +444,13 @@ class KukaTestNode:
             self.at_home_pub.publish(Bool(at_home))
 
     def loop(self):
-        """The control loop, paced at ~servo_rate: the KST round trip alone would let it
-        spin as fast as the machine allows and starve the haptic and listener nodes sharing
-        it (the real controller's servo cycle is 1 ms anyway)."""
+        """The control loop at ~servo_rate: the KST round trip alone would let it spin as fast
+        as the machine allows and starve the haptic and listener nodes sharing it (the real
+        controller's servo cycle is 1 ms anyway). While /Pose4kuka targets arrive, each runs
+        the step in its own thread and this one only looks in (kuka.pacing)."""
         last = None
-        period = 1.0 / self.params["servo_rate"]
-        deadline = time.perf_counter()
         while self._running and not rospy.is_shutdown():
-            self.controller.step()
-            deadline = max(deadline + period, time.perf_counter() - period)
-            pause = deadline - time.perf_counter()
-            if pause > 0:
-                time.sleep(pause)
+            self.pacer.wait(self.pacer.tick())
             if (self.controller.mode, self.controller.reason) != last:
                 last = (self.controller.mode, self.controller.reason)
                 log = rospy.logerr if last[0] in HALTED else rospy.loginfo
@@ -480,7 +487,11 @@ class KukaTestNode:
         thread.join(timeout=5.0)
         self.controller.shutdown()
         rospy.loginfo(
-            "%s: %s %s", rospy.get_name(), self.controller.mode.name, self.controller.reason
+            "%s: %s %s; %s",
+            rospy.get_name(),
+            self.controller.mode.name,
+            self.controller.reason,
+            self.pacer.summary(),
         )
 
 

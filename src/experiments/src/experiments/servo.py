@@ -2,7 +2,7 @@
 
 :class:`LockstepIiwa` offers what kuka.controller.KukaController calls on a
 kuka.kst_client.KstClient (connect, getJointsPositions, movePTPJointSpace,
-realTime_start/stopDirectServoJoints, sendJointsPositions, close), so the lockstep engine runs
+realTime_start/stopDirectServoJoints, sendJointsPositions[GetActualJpos], close), so the lockstep engine runs
 the real controller (setpoint limiter, IK, command guard) against the same robot the KST server
 simulates. The robot advances only when the engine calls :meth:`LockstepIiwa.advance` (one
 server cycle of 1 ms), with kuka.servo_law.servo_step: the KST server's law, the single
@@ -58,6 +58,11 @@ class LockstepIiwa:
             raise KstProtocolError("sendJointsPositions outside servo mode: nak")
         self.q_cmd = np.round(np.asarray(q, dtype=float), 4)  # the protocol's 1e-4 rad
         self.commands += 1
+
+    def sendJointsPositionsGetActualJpos(self, jpos):
+        """sendJointsPositions, replying the joints as the server does (before this cycle)."""
+        self.sendJointsPositions(jpos)
+        return self.q.copy()
 
     # --- the engine's clock --------------------------------------------------------------------
     def advance(self):

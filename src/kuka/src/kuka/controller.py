@@ -249,11 +249,8 @@ class KukaController:
         q = trajectory.position(elapsed)
         check_joint_limits(self.model, q, 0.0)  # the start may lie inside the servo clearance
         check_step(self.model, q, self.commanded, max(dt, 1e-4))
-        self.client.sendJointsPositions(q)
+        self._send(q)
         self.commanded = q
-        self._steps += 1
-        if self._steps % MEASURE_EVERY == 0:
-            self.measured = np.asarray(self.client.getJointsPositions())
         if trajectory.finished(elapsed):
             self._move = None
             if ticket is not None:
@@ -273,13 +270,19 @@ class KukaController:
         self.ik_iterations = result.iterations
         q = self.guard.limit_step(result.q, self.commanded, dt)
         self.guard.check(result, q, self.commanded, dt)
-        self.client.sendJointsPositions(q)
+        self._send(q)
         self.commanded, self._q_ik = q, result.q
         if self.on_command is not None:
             self.on_command(q, stamp)
+
+    def _send(self, q):
+        """One servo command; every MEASURE_EVERY-th also reads the joints, in the same
+        exchange (jpJP_: one round trip instead of two, as iiwaPy3 offers)."""
         self._steps += 1
         if self._steps % MEASURE_EVERY == 0:
-            self.measured = np.asarray(self.client.getJointsPositions())
+            self.measured = np.asarray(self.client.sendJointsPositionsGetActualJpos(q))
+        else:
+            self.client.sendJointsPositions(q)
 
     def _next_setpoint(self, T, dt):
         """The pose (4, 4) to solve for this step: the tool-tip setpoint moves towards the

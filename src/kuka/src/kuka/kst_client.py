@@ -34,6 +34,7 @@ COMMANDS = (  # the whole vocabulary of this client (the prefix of each line)
     "Eef_pos",
     "jRelVel_",
     "jp_",
+    "jpJP_",
     "doPTPinJS",
     "startDirectServoJoints",
     "stopDirectServoJoints",
@@ -261,8 +262,8 @@ class KstClient:
         return parse_values(command, self._read_reply(command, self.timeout), count)
 
     @staticmethod
-    def _jp_command(q):
-        return "jp_" + "".join(map("{:.4f}_".format, np.asarray(q, dtype=float).tolist()))
+    def _jp_command(q, prefix="jp_"):
+        return prefix + "".join(map("{:.4f}_".format, np.asarray(q, dtype=float).tolist()))
 
     # --- the iiwaPy3 operations -------------------------------------------------------------
     def getJointsPositions(self):
@@ -291,6 +292,12 @@ class KstClient:
     def sendJointsPositions(self, jpos):
         """One servo step to jpos (7,) [rad]; waits for `done`. The server limits the step."""
         self._command(self._jp_command(check_joints(jpos, "jpos", self.position_limits)))
+
+    def sendJointsPositionsGetActualJpos(self, jpos):
+        """One servo step to jpos (7,) [rad] whose reply is the measured joints (7,) [rad]
+        (iiwaPy3's name, the server's `jpJP_`): a servo step and a joint read in one exchange."""
+        q = check_joints(jpos, "jpos", self.position_limits)
+        return self._query(self._jp_command(q, "jpJP_"), N_JOINTS)
 
     def servo_hold(self, jpos, tolerance=1e-4, timeout=3.0, measure_every=10):
         """Keep sending jpos (7,) [rad] until the measured joints are within tolerance [rad]

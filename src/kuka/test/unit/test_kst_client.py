@@ -124,6 +124,23 @@ def test_servo_loop_tracks_a_moving_target_and_holds_it(client, server):
     np.testing.assert_allclose(client.getJointsPositions(), np.round(target, 4), atol=1e-4)
 
 
+def test_a_servo_step_can_read_the_joints_in_the_same_exchange(client, server):
+    q0 = server.joints
+    client.realTime_startDirectServoJoints()
+    target = q0 + 0.01
+    measured = client.sendJointsPositionsGetActualJpos(target)  # jpJP_: the joints, not `done`
+    assert measured.shape == (7,)
+    assert np.max(np.abs(measured - q0)) < 0.01  # where the robot was, not the target
+    deadline = time.monotonic() + 10.0
+    while np.max(np.abs(measured - np.round(target, 4))) > 5e-5:
+        assert time.monotonic() < deadline
+        measured = client.sendJointsPositionsGetActualJpos(target)
+    np.testing.assert_allclose(measured, server.joints, atol=5e-5)
+    client.realTime_stopDirectServoJoints()
+    with pytest.raises(ValueError, match="jpos"):
+        client.sendJointsPositionsGetActualJpos([0.0] * 6)
+
+
 def test_servo_hold_arrives_before_the_stop(client, server):
     client.realTime_startDirectServoJoints()
     target = server.joints
