@@ -27,7 +27,6 @@ sample. A status where nothing happened is a 1 kHz stream that its two subscribe
 
 import sys
 import time
-import warnings
 
 import numpy as np
 import rospy
@@ -41,6 +40,7 @@ from kuka.home import HomeError
 from kuka.rotations import Rot2Quaternions
 from kuka.sample_filter import SampleFilter, SampleFilterError, check_max_sample_age
 from kuka.setup_ros import SetupError, load_teleop, setupROS
+from kuka.sync_publisher import sync_publisher
 from kuka.workspace import WorkspaceError
 from kuka.ws_center import WS_CENTER_FILE, WsCenterError
 from teleop_msgs.msg import HapticState, KukaState, SampleDrops, WorkspaceStatus
@@ -50,19 +50,6 @@ HAPTIC_FRAME = "sigma7_base"
 WS_CENTER_SOURCES = ("file", "topic")
 MAX_SAMPLE_AGE = 0.1  # default ~max_sample_age [s] (docs/kuka.md: why not a few ms)
 STATUS_PERIOD = 0.02  # default ~status_period [s]
-
-
-def sync_publisher(topic, cls):
-    """A publisher that writes to its subscribers inside publish() (rospy's queue_size=None).
-
-    A queued rospy publisher hands every message to one thread per subscriber connection and
-    wakes it: at 1 kHz that costs twice the CPU of the write itself (bench_ros_streams.py:
-    139 against 66 us per PoseStamped). The callback that publishes here runs in the
-    subscription's own thread, so a subscriber that stops reading delays only this node's next
-    sample (the subscription keeps the newest, queue_size 1), never the haptic loop."""
-    with warnings.catch_warnings():  # rospy warns that None means synchronous: it is meant
-        warnings.simplefilter("ignore")
-        return rospy.Publisher(topic, cls, queue_size=None, tcp_nodelay=True)
 
 
 def log_teleop(teleop, what):

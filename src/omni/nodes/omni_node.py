@@ -32,6 +32,7 @@ from visualization_msgs.msg import MarkerArray
 from kuka.config import ConfigError as KukaConfigError
 from kuka.config import load_config
 from kuka.mapping import HapticToToolMapping, MappingError
+from kuka.sync_publisher import sync_publisher
 from omni import conversions as cv
 from omni.config import ConfigError, OmniConfig
 from omni.controller import HapticController
@@ -155,7 +156,9 @@ class OmniNode:
         self.wrench_msg = WrenchStamped()
         self.wrench_msg.header.frame_id = BASE
         self.step_count = 0
-        self.pub_pose = rospy.Publisher("/HapticDev/pose", PoseStamped, queue_size=50)
+        # written by the haptic thread itself, each send bounded (kuka.sync_publisher): no
+        # hand-over to a sender thread per sample, and a stalled subscriber cannot stop the loop
+        self.pub_pose = sync_publisher("/HapticDev/pose", PoseStamped)
         self.pub_force = rospy.Publisher("/HapticDev/force", WrenchStamped, queue_size=10)
         self.pub_state = rospy.Publisher("/HapticDev/state", HapticState, queue_size=5)
         self.pub_markers = rospy.Publisher("/omni/markers", MarkerArray, queue_size=2)

@@ -93,7 +93,8 @@ def check_joints(jpos, name="jpos", position_limits=None):
         raise ValueError(f"{name} = {values}: every joint position must be finite")
     if position_limits is not None:
         # round() as the "%.4f" of the command does: what the server will receive
-        beyond = [abs(round(v, 4)) > limit for v, limit in zip(values, position_limits)]
+        pairs = zip(values, position_limits, strict=True)
+        beyond = [abs(round(v, 4)) > limit for v, limit in pairs]
         if any(beyond):
             i = beyond.index(True)
             raise ValueError(

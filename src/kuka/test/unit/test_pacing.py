@@ -36,7 +36,7 @@ def test_without_targets_the_loop_steps_on_a_fixed_grid():
 
 def test_arriving_targets_step_themselves_and_the_loop_only_looks_in():
     pacer, clock, steps = make()
-    for k in range(20):
+    for _ in range(20):
         assert pacer.on_target()
         clock.t += 0.4 * PERIOD
         assert pacer.tick() == pytest.approx(IDLE - 0.4 * PERIOD)  # no step, a long pause
