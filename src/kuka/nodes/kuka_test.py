@@ -61,6 +61,7 @@ from kuka.pacing import StepPacer
 from kuka.reset_policy import home_refusal, reset_refusal
 from kuka.sample_filter import SampleFilter, SampleFilterError, check_max_sample_age
 from kuka.setup_ros import SetupError, load_teleop, setupROS
+from kuka.sync_publisher import sync_publisher
 from kuka.ws_center import WS_CENTER_FILE, WsCenterError
 from teleop_msgs.msg import CommandLog, HapticState, KukaState, SampleDrops, WorkspaceStatus
 from teleop_msgs.srv import Calibrate
@@ -166,8 +167,10 @@ class KukaTestNode:
         self.controller = KukaController(client, teleop)
         self.pacer = StepPacer(self.controller.step, 1.0 / params["servo_rate"])
         self.filter = SampleFilter(params["max_sample_age"], (BASE,))
-        self.state_pub = rospy.Publisher("/kuka/state", KukaState, queue_size=1)
-        self.joint_pub = rospy.Publisher("/joint_states", JointState, queue_size=1)
+        # written by the publish timer itself (kuka.sync_publisher): no sender thread to wake
+        # per message and subscriber (/kuka/state has three)
+        self.state_pub = sync_publisher("/kuka/state", KukaState)
+        self.joint_pub = sync_publisher("/joint_states", JointState)
         self.at_home_pub = rospy.Publisher("/kuka/at_home", Bool, queue_size=1, latch=True)
         self.home_pose_pub = rospy.Publisher(
             "/kuka/home_pose", PoseStamped, queue_size=1, latch=True
