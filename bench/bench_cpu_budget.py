@@ -12,7 +12,7 @@ The machine's 1-min load average is printed with the figures (a shared machine: 
 competes for the same cores and makes the demo slower, not cheaper).
 
     scripts/env.sh python bench/bench_cpu_budget.py [--rgb-rate 15 --depth-rate 10]
-        [--configs SHSC,SHNC,SCNH,NCNH] [ARGS...]
+        [--configs SHSC,SHNC,SCNH,NCNH] [--repeat N] [ARGS...]
 
 Each of the thesis's four configurations is one demo run (a few minutes in all); the table
 gives its CPU share and the report's end-to-end latency (issue 13 items 1, 2 and 6). Extra
@@ -193,6 +193,23 @@ def teleop_cell(r):
     return f"{r['teleop'] * 100:.1f} ({r['teleop_wall']:.1f})"
 
 
+def share_cell(r):
+    """The share of this run, and with --repeat every run's (this one is the median)."""
+    shares = r.get("shares", [])
+    cell = f"{r['share'] * 100:.1f}"
+    if len(shares) > 1:
+        cell += " (runs: " + ", ".join(f"{v * 100:.1f}" for v in shares) + ")"
+    return cell
+
+
+def median_run(trials):
+    """The run of median share (the lower middle one of an even count), with every share."""
+    ranked = sorted(trials, key=lambda r: r["share"])
+    run = dict(ranked[(len(ranked) - 1) // 2])
+    run["shares"] = [r["share"] for r in trials]
+    return run
+
+
 def section(runs, cores):
     done = [r for r in runs if r["status"] == 0 and r["report"]]
     first = done[0] if done else runs[0]
@@ -216,7 +233,7 @@ def section(runs, cores):
     for r in runs:
         lines.append(
             f"| {r['name']} | `{' '.join(r['args'])}` | {r['wall']:.1f} | "
-            f"{r['share'] * 100:.1f} | {teleop_cell(r)} | {r['latency']} | {r['loop_rate']} | "
+            f"{share_cell(r)} | {teleop_cell(r)} | {r['latency']} | {r['loop_rate']} | "
             f"{r['load'][0]:.2f} / {r['load'][1]:.2f} | {r['machine'] * 100:.0f} | {r['status']} |"
         )
     names = sorted(
@@ -283,22 +300,38 @@ def main():
         "--configs", default="SHSC,SHNC,SCNH,NCNH", help=f"comma-separated, of {list(CONFIGS)}"
     )
     parser.add_argument("--out", type=Path, default=OUT)
+    parser.add_argument(
+        "--repeat",
+        type=int,
+        default=1,
+        help="demo runs per configuration; the table shows the run of median share and lists "
+        "every run's share (a shared VM's figures vary by several points from run to run)",
+    )
     parser.add_argument("launch_args", nargs="*", help="more full_system.launch arguments")
     args = parser.parse_args()
     rates = [f"camera_rgb_rate:={args.rgb_rate:g}", f"camera_depth_rate:={args.depth_rate:g}"]
+    if not 1 <= args.repeat <= 20:
+        parser.error(f"--repeat {args.repeat}: allowed range [1, 20]")
     runs = []
     for name in args.configs.split(","):
         if name not in CONFIGS:
             parser.error(f"--configs: {name!r} is not one of {list(CONFIGS)}")
         run_args = [*rates, *CONFIGS[name], *args.launch_args]
-        runs.append(measure(name, run_args))
-        if runs[-1]["status"] != 0 and not runs[-1]["report"]:
-            # demo.sh starts task_report 3 s after roslaunch: on a loaded machine the master
-            # may not be up yet (task_report cannot connect). One retry, said in the table.
-            print(f"{name}: no report (exit {runs[-1]['status']}), retrying once")
-            runs[-1] = measure(name, run_args)
-            runs[-1]["name"] += " (2nd try)"
-        print(f"{name}: share {runs[-1]['share'] * 100:.1f} %, latency {runs[-1]['latency']}")
+        trials = []
+        for k in range(args.repeat):
+            run = measure(name, run_args)
+            if run["status"] != 0 and not run["report"]:
+                # demo.sh starts task_report 3 s after roslaunch: on a loaded machine the
+                # master may not be up yet (task_report cannot connect). One retry, said.
+                print(f"{name}: no report (exit {run['status']}), retrying once")
+                run = measure(name, run_args)
+                run["name"] += " (2nd try)"
+            trials.append(run)
+            print(
+                f"{name} run {k + 1}/{args.repeat}: share {run['share'] * 100:.1f} %, "
+                f"latency {run['latency']}"
+            )
+        runs.append(median_run(trials))
     text = section(runs, os.cpu_count())
     print(text)
     args.out.parent.mkdir(parents=True, exist_ok=True)
