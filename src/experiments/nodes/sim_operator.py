@@ -7,9 +7,11 @@ button 1 (/HapticDev/sim_buttons), and once the station is in MAIN_LOOP moves th
 (/HapticDev/sim_hand, held through the simulated hand impedance, so it feels the rendered
 forces) along experiments.operator.SimulatedOperator's intended path. The person aims at the
 TRUE hole of the simulated world (~sim_world: what they see in the real scene), not at the
-calibrated workspace centre, and sees the robot's measured tool tip (tf iiwa_link_0 ->
-tool_tip); it never reads the handle. Publishes the phase on /sim_operator/phase
-(std_msgs/String, latched; DONE at the end).
+calibrated workspace centre, and sees the robot's measured tool tip (/kuka/state tool_pose:
+the forward kinematics of the measured joints, stamped when they were published, the same
+pose robot_state_publisher turns into tf iiwa_link_0 -> tool_tip; read from /kuka/state, the
+node need not deserialise every /tf message); it never reads the handle. Publishes the phase
+on /sim_operator/phase (std_msgs/String, latched; DONE at the end).
 
 Params: ~kuka_config (kuka_params_rt.yaml: centre line, scaling), ~operator_config
 (config/operator.yaml), ~seed (int: the trial's draw of the operator), ~sim_world,
@@ -21,7 +23,6 @@ import sys
 
 import numpy as np
 import rospy
-import tf2_ros
 from geometry_msgs.msg import PoseStamped
 from std_msgs.msg import Int32, String
 
@@ -34,7 +35,7 @@ from experiments.operator_params import OperatorConfig
 from experiments.world_model import hole_mouth
 from kuka.config import CONFIG_FILE, ConfigError, load_config
 from kuka.setup_ros import SetupError, setupROS
-from teleop_msgs.msg import HapticState
+from teleop_msgs.msg import HapticState, KukaState
 
 BUTTON_1 = 1
 
@@ -79,29 +80,25 @@ class SimOperatorNode:
         self.params, self.hole, self.rate, self.delay = params, hole, rate, delay
         self.config = config
         self.state = None
-        self.tf_buffer = tf2_ros.Buffer()
-        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        self._tip = (None, None)  # (tool tip (3,) [m], stamp) of the last /kuka/state
         self.hand_pub = rospy.Publisher("/HapticDev/sim_hand", PoseStamped, queue_size=1)
         self.button_pub = rospy.Publisher("/HapticDev/sim_buttons", Int32, queue_size=1)
         self.phase_pub = rospy.Publisher("/sim_operator/phase", String, queue_size=1, latch=True)
         rospy.Subscriber("/HapticDev/state", HapticState, self._on_state, queue_size=1)
+        rospy.Subscriber("/kuka/state", KukaState, self._on_kuka, queue_size=1)
 
     def _on_state(self, msg):
         self.state = msg
 
+    def _on_kuka(self, msg):
+        if msg.measured:  # no tool pose before the first joint reading
+            p = msg.tool_pose.position
+            self._tip = (np.array([p.x, p.y, p.z]), msg.header.stamp)
+
     def seen_tip(self):
-        """(the robot's measured tool tip (3,) in iiwa_link_0 [m] from tf, its stamp
-        (rospy.Time): when the joints were measured), (None, None) when unknown."""
-        try:
-            msg = self.tf_buffer.lookup_transform("iiwa_link_0", "tool_tip", rospy.Time(0))
-        except (
-            tf2_ros.LookupException,
-            tf2_ros.ExtrapolationException,
-            tf2_ros.ConnectivityException,
-        ):
-            return None, None
-        t = msg.transform.translation
-        return np.array([t.x, t.y, t.z]), msg.header.stamp
+        """(the robot's measured tool tip (3,) in iiwa_link_0 [m], its stamp (rospy.Time):
+        when the joints were published), (None, None) when unknown."""
+        return self._tip
 
     def _wait(self, what, predicate, timeout=600.0):
         deadline = rospy.Time.now() + rospy.Duration(timeout)

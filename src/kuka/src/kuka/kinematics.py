@@ -128,6 +128,7 @@ class Kinematics:
         self._frame = kdl.Frame()
         self._J = kdl.Jacobian(7)
         self.limits = model.position_limits.copy()
+        self._w_checked = (None, None)  # (the last w_task tuple, as checked)
         from kuka.fast_ik import FastChain  # issue 13: compiled FK/IK, None = the KDL code below
 
         self.fast = FastChain.from_kdl(self.chain)
@@ -157,17 +158,28 @@ class Kinematics:
         J = self._J
         return np.array([[J[r, c] for c in range(7)] for r in range(6)])
 
+    def _task_weights(self, w_task):
+        """w_task as a (6,) array of 0 / 1 with at least one 1, or IkError; the last one is
+        kept (kuka_test passes the same w_task at 1 kHz)."""
+        last, checked = self._w_checked
+        if w_task is last:
+            return checked
+        w = np.asarray(w_task, dtype=float).reshape(6)
+        if not np.all((w == 0) | (w == 1)) or not w.any():
+            raise IkError(f"w_task = {w.tolist()}: each element 0 or 1, at least one 1")
+        if isinstance(w_task, tuple):  # immutable: safe to recognise by identity
+            self._w_checked = (w_task, w)
+        return w
+
     def ikine(self, T_target, q_start, w_task=(1, 1, 1, 1, 1, 1), max_iterations=200):
         """Local IK from q_start (7,) [rad] to the tool-tip pose T_target (4, 4) -> IkResult."""
         T_target = np.asarray(T_target, dtype=float)
         q = np.asarray(q_start, dtype=float).reshape(7)
-        w = np.asarray(w_task, dtype=float).reshape(6)
         if T_target.shape != (4, 4) or not math.isfinite(T_target.sum()):
             raise IkError("T_target must be a finite (4, 4) pose")
         if not math.isfinite(q.sum()):
             raise IkError(f"q_start = {q.tolist()}: must be finite")
-        if not np.all((w == 0) | (w == 1)) or not w.any():
-            raise IkError(f"w_task = {w.tolist()}: each element 0 or 1, at least one 1")
+        w = self._task_weights(w_task)
         if self.fast is not None:
             return IkResult(*self.fast.ikine(T_target, q, w, self.limits, max_iterations))
         lo, hi = -self.limits, self.limits
