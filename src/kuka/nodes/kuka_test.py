@@ -163,6 +163,7 @@ class KukaTestNode:
             timeout=2.0,
             connect_timeout=30.0,
             position_limits=teleop.model.position_limits,
+            defer_servo_replies=True,  # each `done` read at the next command (kuka.kst_client)
         )
         self.controller = KukaController(client, teleop)
         self.pacer = StepPacer(self.controller.step, 1.0 / params["servo_rate"])

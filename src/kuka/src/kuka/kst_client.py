@@ -123,6 +123,12 @@ class KstClient:
     until then; ptp_timeout [s]: the wait for the end of a PTP motion; servo_start_wait [s]:
     the pause after `startDirectServoJoints` (0 only for a server known to need none).
     position_limits (optional, (7,) rad): refuse joint targets beyond them before sending.
+    defer_servo_replies: sendJointsPositions returns once the line is sent, and its `done` is
+    read before the next command goes out (every reply is still checked, in order, one command
+    later: a `nak` or a silent server is raised by the next call, naming the servo command).
+    The server answers a `jp_` within microseconds, so by the next 1 ms step the reply is
+    there and the servo stream never waits for it (kuka_test, issue 13: one wake-up less per
+    command); False (iiwaPy3's behaviour) waits for every `done`.
     sessions counts the connections made; a second one needs a restarted server application.
     """
 
@@ -135,6 +141,7 @@ class KstClient:
         ptp_timeout=120.0,
         position_limits=None,
         servo_start_wait=SERVO_START_WAIT,
+        defer_servo_replies=False,
     ):
         for name, value in (
             ("timeout", timeout),
@@ -152,8 +159,10 @@ class KstClient:
         self.host, self.port = host, port
         self.timeout, self.connect_timeout, self.ptp_timeout = timeout, connect_timeout, ptp_timeout
         self.position_limits = None if position_limits is None else np.asarray(position_limits)
+        self.defer_servo_replies = bool(defer_servo_replies)
         self._sock = None
         self._rx = bytearray()
+        self._pending = []  # servo commands sent whose `done` is not read yet (deferred)
 
     # --- connection -------------------------------------------------------------------------
     @property
@@ -183,7 +192,7 @@ class KstClient:
         # Small synchronous messages: without TCP_NODELAY, Nagle's algorithm can delay them.
         sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         sock.settimeout(self.timeout)
-        self._sock, self._rx = sock, bytearray()
+        self._sock, self._rx, self._pending = sock, bytearray(), []
         self.sessions += 1
 
     def close(self):
@@ -194,6 +203,7 @@ class KstClient:
     def _drop(self):
         """`end`, then close: a server left without `end` would never accept a client again."""
         sock, self._sock = self._sock, None
+        self._pending = []
         if sock is None:
             return
         with contextlib.suppress(OSError):  # the server may already be gone
@@ -254,11 +264,18 @@ class KstClient:
         if reply != "done":
             raise KstProtocolError(f"{command}: expected 'done', got reply {reply!r}")
 
+    def _settle(self):
+        """Read the `done` of every deferred servo command, in order (KstError if not)."""
+        while self._pending:
+            self._expect_done(self._pending.pop(0))
+
     def _command(self, command):
+        self._settle()
         self._send(command)
         self._expect_done(command)
 
     def _query(self, command, count):
+        self._settle()
         self._send(command)
         return parse_values(command, self._read_reply(command, self.timeout), count)
 
@@ -291,8 +308,15 @@ class KstClient:
         time.sleep(self.servo_start_wait)
 
     def sendJointsPositions(self, jpos):
-        """One servo step to jpos (7,) [rad]; waits for `done`. The server limits the step."""
-        self._command(self._jp_command(check_joints(jpos, "jpos", self.position_limits)))
+        """One servo step to jpos (7,) [rad]; waits for `done` (with defer_servo_replies: for
+        the previous command's). The server limits the step."""
+        command = self._jp_command(check_joints(jpos, "jpos", self.position_limits))
+        if not self.defer_servo_replies:
+            self._command(command)
+            return
+        self._settle()
+        self._send(command)
+        self._pending.append(command)
 
     def sendJointsPositionsGetActualJpos(self, jpos):
         """One servo step to jpos (7,) [rad] whose reply is the measured joints (7,) [rad]

@@ -370,3 +370,27 @@ def test_reply_split_across_segments_is_reassembled():
     chunks = (b"0.1_0.2_0.3", b"_0.4_0.5_0.6_0.7_", b"\n")
     with fake_server(*chunks) as listener, KstClient("127.0.0.1", port_of(listener)) as c:
         np.testing.assert_allclose(c.getJointsPositions(), np.arange(1, 8) / 10)
+
+
+def test_deferred_servo_replies_are_all_read_in_order_before_the_next_command(server):
+    with KstClient("127.0.0.1", server.port, timeout=2.0, defer_servo_replies=True) as c:
+        c.realTime_startDirectServoJoints()
+        target = server.joints + 0.001
+        for _ in range(5):
+            c.sendJointsPositions(target)  # returns once sent: one `done` left unread
+            assert len(c._pending) == 1
+        measured = c.getJointsPositions()  # reads the pending `done` first, then the joints
+        assert measured.shape == (7,) and c._pending == []
+        c.sendJointsPositions(target)
+        c.realTime_stopDirectServoJoints()  # the stop, too, reads what is pending first
+        assert c._pending == [] and server.mode == "idle"
+
+
+def test_a_deferred_servo_reply_that_is_not_done_is_raised_by_the_next_call(server):
+    with KstClient("127.0.0.1", server.port, timeout=2.0, defer_servo_replies=True) as c:
+        c.realTime_startDirectServoJoints()
+        server.fault["nak_after"] = server.commands_received + 1  # the next line gets `nak`
+        command = KstClient._jp_command(np.round(server.joints, 4))
+        c.sendJointsPositions(server.joints)  # no error yet: its reply is not read
+        with pytest.raises(KstProtocolError, match=f"{command}: expected 'done', got reply 'nak'"):
+            c.getJointsPositions()
