@@ -117,7 +117,8 @@ class SimOperatorNode:
         self._publish_phase("WAITING")
         centre = rospy.wait_for_message("/kuka/ws_center", PoseStamped)
         p = centre.pose.position
-        teleop = setupROS(self.config, np.array([p.x, p.y, p.z]))
+        # only the mapping and the home pose: KDL, without loading numba (kuka.kinematics)
+        teleop = setupROS(self.config, np.array([p.x, p.y, p.z]), compiled=False)
         mapping = teleop.mapping
         op = SimulatedOperator(
             self.hole,

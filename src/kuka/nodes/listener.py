@@ -50,6 +50,8 @@ HAPTIC_FRAME = "sigma7_base"
 WS_CENTER_SOURCES = ("file", "topic")
 MAX_SAMPLE_AGE = 0.1  # default ~max_sample_age [s] (docs/kuka.md: why not a few ms)
 STATUS_PERIOD = 0.02  # default ~status_period [s]
+#: listener solves only the home pose (setupROS): KDL, without loading numba (kuka.kinematics)
+COMPILED_IK = False
 
 
 def log_teleop(teleop, what):
@@ -169,7 +171,8 @@ class Listener:
             )
             return
         try:
-            teleop = setupROS(self.config, conversions.position(msg.pose.position))
+            centre = conversions.position(msg.pose.position)
+            teleop = setupROS(self.config, centre, compiled=COMPILED_IK)
         except (SetupError, HomeError) as e:
             self.failed = f"/kuka/ws_center: {e}"
             rospy.logfatal("%s: %s", rospy.get_name(), self.failed)
@@ -291,7 +294,7 @@ def main():
     try:
         config_file, config, source, ws_file, follow_main_loop, max_age, period = read_params()
         if source == "file":
-            teleop = load_teleop(config_file, ws_file)
+            teleop = load_teleop(config_file, ws_file, compiled=COMPILED_IK)
             log_teleop(teleop, f"ws_center_file {ws_file!r}")
             listener = Listener(teleop, None, follow_main_loop, max_age, period)
         else:

@@ -116,9 +116,11 @@ def _urdf_chain(model, tool):
 
 
 class Kinematics:
-    """KDL chain of one iiwa (kuka.robot_model.RobotModel) to its tool tip."""
+    """KDL chain of one iiwa (kuka.robot_model.RobotModel) to its tool tip. compiled: use the
+    numba kernels (kuka.fast_ik) when kuka.accel allows; False keeps to KDL and never imports
+    numba (about 0.45 s of CPU per process), for nodes that solve only a few poses."""
 
-    def __init__(self, model, tool_length):
+    def __init__(self, model, tool_length, compiled=True):
         self.model = model
         self.tool = tool_in_flange(tool_length)
         self.chain = _urdf_chain(model, self.tool)
@@ -129,9 +131,11 @@ class Kinematics:
         self._J = kdl.Jacobian(7)
         self.limits = model.position_limits.copy()
         self._w_checked = (None, None)  # (the last w_task tuple, as checked)
-        from kuka.fast_ik import FastChain  # issue 13: compiled FK/IK, None = the KDL code below
+        self.fast = None  # issue 13: compiled FK/IK, None = the KDL code below
+        if compiled:
+            from kuka.fast_ik import FastChain
 
-        self.fast = FastChain.from_kdl(self.chain)
+            self.fast = FastChain.from_kdl(self.chain)
 
     def _set(self, q):
         for i in range(7):

@@ -32,12 +32,13 @@ class Teleop:
     mapping: HapticToToolMapping
 
 
-def setupROS(config, ws_center=None):
+def setupROS(config, ws_center=None, compiled=True):
     """Teleop of a KukaConfig. ws_center (3,) [m]: T_KUKA^WS position (KukaTWS.csv), or None
     for the centre of the configured limits (Appendix B). With use_home_pos the centre is the
-    tool tip at home_pos. Raises SetupError, kuka.home.HomeError."""
+    tool tip at home_pos. compiled: see kuka.kinematics.Kinematics (False for a node that
+    solves only the home pose). Raises SetupError, kuka.home.HomeError."""
     model = load_robot_model(config.robot, config.flange)
-    kinematics = Kinematics(model, config.tool_length)
+    kinematics = Kinematics(model, config.tool_length, compiled)
     workspace = Workspace.from_config(config, model)
     if config.use_home_pos:
         home = home_from_joints(model, config.home_pos, kinematics.tool)
@@ -63,11 +64,11 @@ def setupROS(config, ws_center=None):
     return Teleop(config, model, kinematics, workspace, center, home, mapping)
 
 
-def load_teleop(config_file, ws_center_file):
+def load_teleop(config_file, ws_center_file, compiled=True):
     """setupROS of a config file and a KukaTWS.csv ("" or None: the centre of the limits)."""
     from kuka.config import load_config
     from kuka.ws_center import read_ws_center
 
     config = load_config(config_file)
     ws_center = read_ws_center(ws_center_file)[:3, 3] if ws_center_file else None
-    return setupROS(config, ws_center)
+    return setupROS(config, ws_center, compiled)

@@ -1,5 +1,8 @@
 """The compiled FK/IK (kuka.fast_ik) gives the PyKDL fallback's results, and the switch works."""
 
+import subprocess
+import sys
+
 import numpy as np
 import PyKDL as kdl  # noqa: N813
 import pytest
@@ -102,3 +105,18 @@ def test_a_urdf_style_chain_with_offset_axes_is_reproduced():
     fast = FastChain.from_kdl(chain)  # None if the check against KDL failed
     assert fast is not None
     assert fast.fkine(np.array([0.3, -0.5, 1.0, 0.2])).shape == (4, 4)
+
+
+def test_a_teleop_built_without_the_compiled_path_never_imports_numba():
+    """listener and sim_operator solve only the home pose: loading numba would cost each of
+    them about 0.45 s of CPU at start-up, for nothing."""
+    code = (
+        "import sys\n"
+        "from kuka.config import load_config\n"
+        "from kuka.setup_ros import setupROS\n"
+        "t = setupROS(load_config(), compiled=False)\n"
+        "assert t.kinematics.fast is None\n"
+        "assert 'numba' not in sys.modules, 'numba imported'\n"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
