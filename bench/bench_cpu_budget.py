@@ -207,6 +207,7 @@ def median_run(trials):
     ranked = sorted(trials, key=lambda r: r["share"])
     run = dict(ranked[(len(ranked) - 1) // 2])
     run["shares"] = [r["share"] for r in trials]
+    run["first_load"] = trials[0]["load"][0]  # before this configuration's first run
     return run
 
 
@@ -258,7 +259,7 @@ def section(runs, cores):
     lines.append("| **whole system** | " + " | ".join(totals) + " |")
     # The demo's own 20 processes raise the load average while it runs (about 3-4 on 2
     # cores): only what ran before the first demo says whether other work shared the machine.
-    busiest = runs[0]["load"][0]
+    busiest = runs[0].get("first_load", runs[0]["load"][0])
     if len(done) < len(runs):
         verdict = "not judged (a run failed)"
     elif busiest > 0.5 * cores:
