@@ -14,9 +14,11 @@ competes for the same cores and makes the demo slower, not cheaper).
     scripts/env.sh python bench/bench_cpu_budget.py [--rgb-rate 15 --depth-rate 10]
         [--configs SHSC,SHNC,SCNH,NCNH] [--repeat N] [ARGS...]
 
-Each of the thesis's four configurations is one demo run (a few minutes in all); the table
-gives its CPU share and the report's end-to-end latency (issue 13 items 1, 2 and 6). Extra
-ARGS go to full_system.launch. Writes docs/bench/cpu_budget.md (--out).
+Each of the thesis's four configurations runs --repeat times (3: about 8 minutes in all; the
+shared VM's share varies by several points between identical runs); the table gives the run
+of median share, every run's share and the report's end-to-end latency (issue 13 items 1, 2
+and 6). Extra ARGS go to full_system.launch. Writes docs/bench/cpu_budget.md (--out); the
+hand-written reading of the figures is docs/bench/cpu_budget_notes.md.
 Target: <= 60 % of the two cores.
 """
 
@@ -304,7 +306,7 @@ def main():
     parser.add_argument(
         "--repeat",
         type=int,
-        default=1,
+        default=3,
         help="demo runs per configuration; the table shows the run of median share and lists "
         "every run's share (a shared VM's figures vary by several points from run to run)",
     )
