@@ -137,6 +137,7 @@ class OmniNode:
             self.hole.round(5).tolist(),
         )
         self._build_messages()
+        self.scene.warm_up()  # the first MAIN_LOOP step must not load the compiled render step
         self.loop = HapticLoop(
             self.device,
             self.controller,

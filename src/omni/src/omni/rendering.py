@@ -75,6 +75,14 @@ class ProxyRenderer:
         self.proxy = np.asarray(position, dtype=float).copy()
         self.contacts = []
 
+    def warm_up(self):
+        """Call the compiled step once, with no effect on the proxy: numba's first call of a
+        kernel loads it from its on-disk cache, about 0.15 s, which the haptic loop's first
+        MAIN_LOOP step used to take (its worst period, 140-220 ms, in every demo with haptic
+        feedback; issue 13 item 7). Call before the loop starts."""
+        if self.fast is not None:
+            self.fast.step(self.proxy, self.proxy, self.epsilon, self.max_iterations)
+
     def render(self, device_position):
         """Move the proxy towards ``device_position`` (3,) [m]; return the contact force [N]."""
         device = np.asarray(device_position, dtype=float)

@@ -64,6 +64,10 @@ class HapticScene:
         self.renderer.enabled = self.feedback_enabled
         self.renderer.reset(device_position)
 
+    def warm_up(self):
+        """The renderer's compiled step loaded before the haptic loop (ProxyRenderer.warm_up)."""
+        self.renderer.warm_up()
+
     def reset(self, device_position):
         """Start rendering with the proxy at the device position (3,) [m]."""
         self.renderer.reset(device_position)

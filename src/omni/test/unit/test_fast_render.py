@@ -1,5 +1,9 @@
 """The compiled proxy step (omni.fast_render) gives the numpy fallback's result at every step."""
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 from conftest import CLEARANCE, HOLE_DEPTH, Scene
@@ -70,3 +74,29 @@ def test_feedback_off_and_the_environment_switch(monkeypatch):
     assert not fast.scene.renderer.render(fast.h([0.03, 0.01, -0.005])).any()
     monkeypatch.setenv(accel.ENV_FORCE_FALLBACK, "1")
     assert Scene().scene.renderer.fast is None
+
+
+def test_warm_up_loads_the_very_kernel_the_first_render_uses_and_moves_nothing():
+    """omni_node warms the scene up before the haptic loop starts: the loop's first MAIN_LOOP
+    step must find the compiled step loaded (numba reads it from its cache at the first call,
+    about 0.15 s, once the loop's worst period), and warming up must not move the proxy."""
+    code = (
+        "import numpy as np\n"
+        "from conftest import Scene\n"
+        "from omni import fast_render\n"
+        "world = Scene()\n"
+        "scene = world.scene\n"
+        "scene.reset(world.h([0.0, 0.0, 0.03]))\n"
+        "before = scene.proxy.copy()\n"
+        "assert fast_render._render.signatures == []\n"
+        "scene.warm_up()\n"
+        "assert len(fast_render._render.signatures) == 1\n"
+        "assert np.array_equal(scene.proxy, before) and scene.renderer.contacts == []\n"
+        "scene.force(world.h([0.0, 0.0, 0.01]), np.zeros(3))\n"
+        "assert len(fast_render._render.signatures) == 1, 'the render needed another kernel'\n"
+    )
+    here = os.path.dirname(os.path.abspath(__file__))
+    result = subprocess.run(
+        [sys.executable, "-c", code], cwd=here, capture_output=True, text=True, timeout=120
+    )
+    assert result.returncode == 0, result.stderr
