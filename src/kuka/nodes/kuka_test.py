@@ -489,7 +489,8 @@ class KukaTestNode:
         rospy.spin()
         self._running = False
         thread.join(timeout=5.0)
-        self.controller.shutdown()
+        with self.pacer.hold():  # targets still arriving must not step beside the shutdown
+            self.controller.shutdown()
         rospy.loginfo(
             "%s: %s %s; %s",
             rospy.get_name(),

@@ -63,6 +63,11 @@ class StepPacer:
         wake = self._started + self.idle_check if self.by_target else self._due
         return max(wake - self.clock(), 0.0)
 
+    def hold(self):
+        """A context manager during which no target steps (the caller steps alone, e.g. the
+        controller's shutdown move once the loop thread has ended)."""
+        return self._lock
+
     def wait(self, pause):
         """Sleep `pause` [s] or until wake()."""
         if self._wake.wait(pause):

@@ -107,3 +107,13 @@ def test_a_target_never_steps_while_the_loop_thread_is_stepping():
 def test_bad_periods_are_refused_with_their_values(period, idle):
     with pytest.raises(ValueError, match=f"period = {period}, idle_check = {idle}"):
         StepPacer(lambda: None, period, idle)
+
+
+def test_no_target_steps_while_the_caller_holds_the_steps():
+    pacer, clock, steps = make()
+    with pacer.hold():  # e.g. kuka_test's shutdown move, stepped by its own thread
+        clock.t += 1.0
+        assert not pacer.on_target()
+    clock.t += 1.0
+    assert pacer.on_target()
+    assert len(steps) == 1
