@@ -167,6 +167,7 @@ class KukaTestNode:
         )
         self.controller = KukaController(client, teleop)
         self.pacer = StepPacer(self.controller.step, 1.0 / params["servo_rate"])
+        self.controller.on_request = self.pacer.wake  # a stop waits for no target
         self.filter = SampleFilter(params["max_sample_age"], (BASE,))
         # written by the publish timer itself (kuka.sync_publisher): no sender thread to wake
         # per message and subscriber (/kuka/state has three)
@@ -250,7 +251,6 @@ class KukaTestNode:
         self._status = (forbidden, time.monotonic())
         if forbidden:
             self.controller.emergency(f"rule 4 on /kuka/workspace_status: {forbidden}")
-            self.pacer.wake()
 
     def on_haptic_state(self, msg):
         self._haptic = (msg.state, time.monotonic())
@@ -314,7 +314,6 @@ class KukaTestNode:
         """A guarded move run by the loop thread; MoveInterruptedError when it did not arrive."""
         c = self.controller
         ticket = c.request_move(q, reason, arrive, leave_halt)
-        self.pacer.wake()
         while not c.wait_move(ticket, timeout=0.1):
             if c.move_ended >= ticket:
                 raise MoveInterruptedError(f"{reason}: interrupted ({c.mode.name}: {c.reason})")
@@ -365,7 +364,6 @@ class KukaTestNode:
                 rospy.logwarn("%s: %s: %s", rospy.get_name(), name, e)
             except (CalibrationError, SetupError, HomeError, GuardError) as e:
                 self.controller.stop(f"{name} failed: {e}")
-                self.pacer.wake()
                 rospy.logerr("%s: %s failed: %s", rospy.get_name(), name, e)
             except rospy.ROSInterruptException:
                 pass
@@ -379,7 +377,6 @@ class KukaTestNode:
     # --- services --------------------------------------------------------------------------------
     def on_stop(self, _request):
         self.controller.stop("stop requested on /kuka/stop")
-        self.pacer.wake()
         return TriggerResponse(success=True, message="stopping every motion and holding")
 
     def on_reset(self, _request):

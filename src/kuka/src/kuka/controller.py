@@ -68,6 +68,7 @@ class KukaController:
         self._lock = threading.Lock()
         self._target = None  # (T, arrival time, stamp)
         self.on_command = None  # callable(q (7,), stamp) after each servo command
+        self.on_request = None  # callable() after a stop, emergency or move request is posted
         self._stop_request = self._emergency_request = self._move_request = None
         self.mode, self.reason = Mode.DISCONNECTED, ""
         self.commanded = self.measured = None
@@ -101,11 +102,13 @@ class KukaController:
         """Ask the loop to stop every motion at once and hold (STOPPED)."""
         with self._lock:
             self._stop_request = reason
+        self._posted()
 
     def emergency(self, reason):
         """Ask the loop to stop every motion at once and hold in EMERGENCY."""
         with self._lock:
             self._emergency_request = reason
+        self._posted()
 
     def request_move(self, q, reason, arrive=Mode.AT_HOME, leave_halt=False):
         """Ask for a guarded joint trajectory to q (7,) [rad] in mode HOMING with the reason,
@@ -118,7 +121,13 @@ class KukaController:
             self._tickets += 1
             q = np.array(q, dtype=float)
             self._move_request = (q, reason, arrive, self._tickets, leave_halt)
-            return self._tickets
+            ticket = self._tickets
+        self._posted()
+        return ticket
+
+    def _posted(self):
+        if self.on_request is not None:
+            self.on_request()  # kuka_test: its loop looks at once (kuka.pacing)
 
     def request_home(self, reason, leave_halt=False):
         return self.request_move(self.home.joints, reason, Mode.AT_HOME, leave_halt)

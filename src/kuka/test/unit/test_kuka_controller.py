@@ -294,3 +294,19 @@ def test_an_emergency_keeps_its_first_cause(rig):
         controller.emergency(f"rule 4: sample {i}")
         controller.step()
     assert (controller.mode, controller.reason) == (Mode.EMERGENCY, "rule 4: first")
+
+
+def test_every_posted_request_calls_on_request_and_a_forbidden_target_too():
+    """kuka_test wakes its loop thread through on_request, so a stop, an emergency or a move
+    waits neither for the next target nor for the loop's idle check (kuka.pacing)."""
+    controller = KukaController(KstClient("127.0.0.1", 1), TELEOP)  # never connected
+    posted = []
+    controller.on_request = lambda: posted.append(controller.mode)
+    controller.stop("stop requested on /kuka/stop")
+    controller.emergency("rule 4")
+    controller.request_home("going home")
+    behind = TELEOP.home.tool_pose.copy()
+    behind[:3, 3] = [-0.5, 0.0, 0.3]  # behind the base: refused, an EMERGENCY request
+    controller.set_target(behind)
+    controller.set_target(TELEOP.home.tool_pose)  # a valid target posts no request
+    assert len(posted) == 4
