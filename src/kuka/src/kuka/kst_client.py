@@ -59,9 +59,12 @@ class KstConnectionError(KstError):
     """Cannot connect, no reply within the timeout, or the connection was lost."""
 
 
+NUMBER = "{:.4f}"  # every number this client sends: rounded to 1e-4
+
+
 def format_number(value):
     """A number as this client sends it: rounded to 1e-4."""
-    return f"{float(value):.4f}"
+    return NUMBER.format(float(value))
 
 
 def check_rel_vel(relVel):
@@ -281,7 +284,7 @@ class KstClient:
 
     @staticmethod
     def _jp_command(q, prefix="jp_"):
-        return prefix + "".join(map("{:.4f}_".format, np.asarray(q, dtype=float).tolist()))
+        return prefix + "".join(map((NUMBER + "_").format, np.asarray(q, dtype=float).tolist()))
 
     # --- the iiwaPy3 operations -------------------------------------------------------------
     def getJointsPositions(self):

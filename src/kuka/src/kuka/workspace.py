@@ -118,8 +118,7 @@ class Workspace:
         if z < zl - _EPS or z > zu + _EPS:  # rule 1
             z = min(max(z, zl), zu)
             rules |= RULE_Z
-        a = math.atan2(y, x) - self.heading
-        azimuth = math.atan2(math.sin(a), math.cos(a))
+        azimuth = self._azimuth((x, y))
         h = math.hypot(x, y)
         h_min, h_max = self.horizontal_limits(z)
         if h < h_min - _EPS or h > h_max + _EPS:  # rule 2
