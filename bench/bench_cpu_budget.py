@@ -197,7 +197,7 @@ def teleop_cell(r):
 
 def share_cell(r):
     """The share of this run, and with --repeat every run's (this one is the median)."""
-    shares = r.get("shares", [])
+    shares = r["shares"]
     cell = f"{r['share'] * 100:.1f}"
     if len(shares) > 1:
         cell += " (runs: " + ", ".join(f"{v * 100:.1f}" for v in shares) + ")"
@@ -205,11 +205,13 @@ def share_cell(r):
 
 
 def median_run(trials):
-    """The run of median share (the lower middle one of an even count), with every share."""
+    """The run of median share (the lower middle one of an even count), with every share;
+    its status is the first failed run's, so that no failure hides behind the median."""
     ranked = sorted(trials, key=lambda r: r["share"])
     run = dict(ranked[(len(ranked) - 1) // 2])
     run["shares"] = [r["share"] for r in trials]
     run["first_load"] = trials[0]["load"][0]  # before this configuration's first run
+    run["status"] = next((r["status"] for r in trials if r["status"] != 0), 0)
     return run
 
 
@@ -261,7 +263,7 @@ def section(runs, cores):
     lines.append("| **whole system** | " + " | ".join(totals) + " |")
     # The demo's own 20 processes raise the load average while it runs (about 3-4 on 2
     # cores): only what ran before the first demo says whether other work shared the machine.
-    busiest = runs[0].get("first_load", runs[0]["load"][0])
+    busiest = runs[0]["first_load"]
     if len(done) < len(runs):
         verdict = "not judged (a run failed)"
     elif busiest > 0.5 * cores:
